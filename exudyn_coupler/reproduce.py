@@ -30,7 +30,7 @@ from .comparison import case_key
 from .config import parse_set_option
 from .results import Result, atomic_write_text
 
-__all__ = ["REPRODUCTION_CASES", "QUICK", "reproduction_overrides", "reproduction_study", "reproduce",
+__all__ = ["REPRODUCTION_CASES", "QUICK", "STEP_S", "reproduction_overrides", "reproduction_study", "reproduce",
            "ReproductionResult", "load_reproduction"]
 
 #: (coupling, model, frequency) of the paper's eight cases
@@ -40,20 +40,30 @@ REPRODUCTION_CASES = tuple((c, m, f) for c in ("passenger", "freight") for m in 
 #: cycles simulated in quick mode per frequency, and the coarser sampling
 QUICK = {"cycles": {5.0: 1.0, 0.5: 0.35}, "output_sample_s": 2.0e-4}
 
+#: solver step of the detailed 0.5 Hz cases, twice the coupling's shipped (5 Hz) step: at 0.5 Hz the slack is
+#: crossed at 0.6 m/s (passenger) and 1.6 m/s (freight) instead of 1.0 and 4.4 m/s, and the study
+#: configs/studies/convergence_05hz.yaml measured the doubling over all five cycles (docs/validation.md): peak
+#: reaction 0.0 %, 1 ms contact peak +0.1 % / 0.0 %, at 0.6-0.8 of the wall time; the freight 1 ms lateral peak,
+#: not converged at either step, moves by +11 %
+STEP_S = {("passenger", "detailed", 0.5): 4.0e-5, ("freight", "detailed", 0.5): 2.0e-5}
+
 
 def reproduction_overrides(coupling: str, model: str, frequency_hz: float, quick: bool,
                            extra: Sequence[str] = ()) -> list[str]:
     """Overrides turning a shipped case into one reproduction case (``extra`` last: it wins)."""
     over = [f"excitation.frequency_hz={frequency_hz}", f"case={case_key(coupling, model, frequency_hz)}"]
+    if (coupling, model, frequency_hz) in STEP_S:
+        over.append(f"solver.step_s={STEP_S[coupling, model, frequency_hz]}")
     if quick:
         over += [f"excitation.cycles={QUICK['cycles'][frequency_hz]}", f"solver.output_sample_s={QUICK['output_sample_s']}"]
     return over + list(extra)
 
 
 def _cost(case) -> float:
-    """Rough relative wall time, to start the longest cases first."""
+    """Rough relative wall time, to start the longest cases first (steps, freight twice as many, at 0.5 Hz
+    the doubled step)."""
     c, m, f = case
-    return (40.0 if m == "detailed" else 1.0) * (2.0 if c == "freight" else 1.0) / f
+    return (40.0 if m == "detailed" else 1.0) * (2.0 if c == "freight" else 1.0) / f / (2.0 if case in STEP_S else 1.0)
 
 
 def reproduction_study(quick: bool = False, extra: Sequence[str] = (), cases: Sequence[tuple] | None = None):
