@@ -145,6 +145,10 @@ class FeatureContactSettings(_Strict):
 
 
 
+#: realizations that read another realization's settings section
+_SETTINGS_SECTION = {"feature_laws": "feature"}
+
+
 class Contacts(_Strict):
     """Contact forces CF1-CF6: the laws per pair and the realization that computes them.
 
@@ -153,9 +157,10 @@ class Contacts(_Strict):
     its parameters (or its defaults).  ``friction`` is the friction law.
     """
 
-    realization: Literal["general_contact", "feature"] = Field(
+    realization: Literal["general_contact", "feature", "feature_laws"] = Field(
         default="general_contact", description="how the contact pairs are computed (model.contact.REALIZATIONS); "
-                                               "each realization has its settings section of the same name")
+                                               "each realization has its settings section of the same name, "
+                                               "feature_laws shares feature's")
     law: str = Field(default="linear", description="normal contact law of every pair (contactlaws.NORMAL_LAWS: "
                                                    "linear, impact, hunt_crossley, flores)")
     laws: dict[str, dict[str, Any]] = Field(default_factory=dict, description="parameters of the normal contact "
@@ -191,11 +196,18 @@ class Contacts(_Strict):
         over = self.pairs.get(pair)
         return f"contacts.pairs.{pair}.law" if over is not None and over.law is not None else "contacts.law"
 
+    def settings_section(self) -> str:
+        """Name of the settings section of the chosen realization (``feature_laws`` uses ``feature``'s)."""
+        return _SETTINGS_SECTION.get(self.realization, self.realization)
+
+    def realization_settings(self):
+        return getattr(self, self.settings_section())
+
     @model_validator(mode="after")
     def _settings_present(self):
-        if getattr(self, self.realization) is None:
+        if self.realization_settings() is None:
             raise ValueError(f"contacts.realization '{self.realization}' needs its settings section "
-                             f"contacts.{self.realization}")
+                             f"contacts.{self.settings_section()}")
         return self
 
 

@@ -24,7 +24,7 @@ from .gear import DraftGearUnit, Excitation, FixedSupport, GearSpec, LockingSupp
 from .joints import CouplerMass, JointSettings, joint_realization
 from .monitor import RunMonitor, plausibility_bounds
 from .system import System
-from . import feature_contact, general_contact  # noqa: F401 - register the contact realizations
+from . import feature_contact, feature_laws, general_contact  # noqa: F401 - register the contact realizations
 
 __all__ = ["BuiltModel", "build_rig", "contact_realizations", "coupling_components", "CouplingParts"]
 
@@ -107,7 +107,7 @@ def penetration_limit(cfg: CaseConfig) -> float:
     """
     c = cfg.contacts
     cls = REALIZATIONS[c.realization]
-    guard = cls.penetration_guard_m(getattr(c, c.realization))
+    guard = cls.penetration_guard_m(c.realization_settings())
     if c.penetration_limit_m is None:
         return guard
     if c.penetration_limit_m > guard:
@@ -127,7 +127,7 @@ def contact_realizations(cfg: CaseConfig, mated, prefix: str = "") -> list:
     """
     c = cfg.contacts
     cls = REALIZATIONS[c.realization]
-    settings = getattr(c, c.realization)
+    settings = c.realization_settings()
     out = []
     for p in geometry.pairs_present(mated.contours):
         name, params = c.normal_law(p)
@@ -135,9 +135,13 @@ def contact_realizations(cfg: CaseConfig, mated, prefix: str = "") -> list:
         for kind, chosen, allowed, path in (("normal contact law", name, cls.normal_laws, c.law_path(p)),
                                             ("friction law", fr.model, cls.friction_laws, "contacts.friction.model")):
             if chosen not in allowed:
+                others = [n for n, k in REALIZATIONS.items()
+                          if chosen in (k.normal_laws if kind == "normal contact law" else k.friction_laws)]
+                where = (f"contacts.realization {' or '.join(repr(o) for o in others)} computes it" if others
+                         else "no contacts.realization computes it")
                 raise ConfigError(f"contact realization '{c.realization}' cannot compute the {kind} '{chosen}'",
                                   cfg.source_file, [Problem(path, f"'{c.realization}' computes {list(allowed)}; "
-                                                    "choose one of them or another contacts.realization", chosen)])
+                                                    f"choose one of them, or: {where}", chosen)])
         out.append(create_realization(c.realization, CONTACT_PAIRS[p], mated, contactlaws.create_normal_law(name, params),
                                       contactlaws.create_friction_law(fr.model, fr.parameters), settings,
                                       prefix=prefix))

@@ -73,7 +73,7 @@ def _realization_settings(cfg: CaseConfig, ss) -> None:
     cls = REALIZATIONS.get(cfg.contacts.realization)
     tune = getattr(cls, "tune_solver", None)
     if tune is not None:
-        tune(getattr(cfg.contacts, cfg.contacts.realization), ss)
+        tune(cfg.contacts.realization_settings(), ss)
 
 
 def resolved_jacobian(cfg: CaseConfig) -> str:

@@ -110,6 +110,7 @@ class System:
         self.loads: dict = {}
         self.sensors: dict = {}
         self.keep_alive: list = []
+        self.shared: dict = {}            # items several components build together, by a key of their own
         self.n_constraint_equations = 0
         self._coord: dict = {}
         self._post_step: list = []

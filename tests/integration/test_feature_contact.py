@@ -24,8 +24,8 @@ from exudyn_coupler.topology import CONTACT_PAIRS
 FEATURE = ["contacts.realization=feature", "solver.jacobian=analytic"]
 
 
-def _mated(case, extra=(), slack_position=0.5):
-    cfg = load_config(case, [*FEATURE, *extra])
+def _mated(case, extra=(), slack_position=0.5, realization="feature"):
+    cfg = load_config(case, [*FEATURE, f"contacts.realization={realization}", *extra])
     return cfg, geometry.build_mated_pair(geometry.load_contours(cfg.contour_path()), cfg.slacks.model_dump(),
                                           slack_position)
 
@@ -88,9 +88,9 @@ def test_pair_stiffness_does_not_depend_on_the_faces_drawn(points):
     assert sum(e.share for e in pair_elements("CF1", mated, face) if e.normal[0] > 0.5) == pytest.approx(3.0)
 
 
-def _knuckle_pair(extra=(), velocities=None):
+def _knuckle_pair(extra=(), velocities=None, realization="feature"):
     """The two knuckles of the passenger pair at mid slack with their CF5 contact (System wrapper, no rig)."""
-    cfg, mated = _mated("passenger_detailed", extra)
+    cfg, mated = _mated("passenger_detailed", extra, realization=realization)
     (cf5,) = [c for c in contact_realizations(cfg, mated) if c.pair.name == "CF5"]
     system = System("cf5")
     for b in cf5.bodies:
@@ -114,8 +114,9 @@ def _solve(system, cf5, end_s, steps, spectral_radius=0.9):
     system.mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha)
 
 
-def test_settled_nose_force_equals_pair_stiffness_times_penetration():
-    system, cf5 = _knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0"])
+@pytest.mark.parametrize("realization", ["feature", "feature_laws"])
+def test_settled_nose_force_equals_pair_stiffness_times_penetration(realization):
+    system, cf5 = _knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0"], realization=realization)
     F, k = 2.0e5, 2.0e9
     system.fix("knuckle_right", (0, 1, 2))
     system.fix("knuckle_left", (1, 2))
@@ -137,10 +138,11 @@ def test_settled_nose_force_equals_pair_stiffness_times_penetration():
         pytest.approx(-x - gap0, rel=1e-9)
 
 
-def test_single_impact_conserves_momentum_and_energy():
+@pytest.mark.parametrize("realization", ["feature", "feature_laws"])
+def test_single_impact_conserves_momentum_and_energy(realization):
     v0 = -0.2                              # left knuckle towards the right one's nose face (draft side)
     system, cf5 = _knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0", "contacts.friction.parameters.mu_d=0.0"],
-                                {"knuckle_left": [v0, 0.0, 0.0]})
+                                {"knuckle_left": [v0, 0.0, 0.0]}, realization=realization)
     _solve(system, cf5, 0.012, 2400, spectral_radius=1.0)
     v = system.mbs.systemData.GetODE2Coordinates_t()
     vl = [v[system.ode2_index("knuckle_left", i)] for i in range(3)]
@@ -173,7 +175,8 @@ def test_bad_input_is_named():
         load_config("passenger_detailed", [*FEATURE, "contacts.feature.capture_m=-1"])
     with pytest.raises(ConfigError, match=r"contacts\.feature\.points_per_face_pair"):
         load_config("passenger_detailed", [*FEATURE, "contacts.feature.points_per_face_pair=3"])
-    for extra, key in ((["contacts.law=impact"], r"contacts\.law.*'feature' computes \['linear', 'restitution'\].*impact"),
+    for extra, key in ((["contacts.law=impact"], r"contacts\.law.*'feature' computes \['linear', 'restitution'\]; "
+                                                 r"choose one of them, or: contacts\.realization 'feature_laws' computes it.*impact"),
                        (["contacts.friction.model=static_dynamic"], r"contacts\.friction\.model.*static_dynamic")):
         cfg, mated = _mated("passenger_detailed", extra)
         with pytest.raises(ConfigError, match=key):
