@@ -40,12 +40,11 @@ REPRODUCTION_CASES = tuple((c, m, f) for c in ("passenger", "freight") for m in 
 #: cycles simulated in quick mode per frequency, and the coarser sampling
 QUICK = {"cycles": {5.0: 1.0, 0.5: 0.35}, "output_sample_s": 2.0e-4}
 
-#: solver step of the detailed 0.5 Hz cases, twice the coupling's shipped (5 Hz) step: at 0.5 Hz the slack is
-#: crossed at 0.6 m/s (passenger) and 1.6 m/s (freight) instead of 1.0 and 4.4 m/s, and the study
-#: configs/studies/convergence_05hz.yaml measured the doubling over all five cycles (docs/validation.md): peak
-#: reaction 0.0 %, 1 ms contact peak +0.1 % / 0.0 %, at 0.6-0.8 of the wall time; the freight 1 ms lateral peak,
-#: not converged at either step, moves by +11 %
-STEP_S = {("passenger", "detailed", 0.5): 4.0e-5, ("freight", "detailed", 0.5): 2.0e-5}
+#: solver step of the detailed 0.5 Hz cases, coarser than the coupling's shipped (5 Hz) step: at 0.5 Hz the slack
+#: is crossed at 0.6 m/s (passenger) and 1.6 m/s (freight) instead of 1.0 and 4.4 m/s. The study
+#: configs/studies/convergence_05hz.yaml measures them against the shipped step over all five cycles
+#: (docs/validation.md). Both divide the 1e-4 s output period, so the samples stay uniform.
+STEP_S = {("passenger", "detailed", 0.5): 5.0e-5, ("freight", "detailed", 0.5): 2.0e-5}
 
 
 def reproduction_overrides(coupling: str, model: str, frequency_hz: float, quick: bool,

@@ -10,6 +10,6 @@ overrides:
   excitation.cycles: 5
 cases:
   - {name: passenger_step_2e-5, base: passenger_detailed, solver.step_s: 2.0e-5}
-  - {name: passenger_step_4e-5, base: passenger_detailed, solver.step_s: 4.0e-5}
+  - {name: passenger_step_5e-5, base: passenger_detailed, solver.step_s: 5.0e-5}
   - {name: freight_step_1e-5, base: freight_detailed, solver.step_s: 1.0e-5}
   - {name: freight_step_2e-5, base: freight_detailed, solver.step_s: 2.0e-5}
