@@ -49,6 +49,12 @@ contacts:
                                # stiffness (4e9 N/m) blew the passenger knuckle up at t = 0.21 s; 3 ran
                                # (docs/feature_contact.md)
     recommended_step: false    # Exudyn's contact-time step reduction stalls at 1e-8 s steps
+    # numerical, not physics: an item is switched off while its point is more than 1 mm from its face, checked
+    # every 0.1 ms, so the switching follows approaches up to 10 m/s (2.3x the fastest impact of the paper's
+    # cases, 4.4 m/s; a faster one fails the run). Results bitwise as with every item on, 27-30 % less wall
+    # time (docs/feature_contact.md)
+    activation_gap_m: 1.0e-3
+    activation_check_period_s: 1.0e-4
 
 conventional:
   # paper 3.2: "bodies are provided with negligible masses (5 % of their actual masses)"

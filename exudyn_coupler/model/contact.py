@@ -120,6 +120,11 @@ class ContactRealization(abc.ABC):
     def counts(self) -> dict:
         return {}
 
+    def failure(self) -> dict | None:
+        """A failure found by the realization during the run (``reason``, ``item``, ``time``, ``hint``), or None;
+        the run monitor checks it with its bounds."""
+        return None
+
 
 #: config ``contacts.realization`` -> class
 REALIZATIONS: dict = {}

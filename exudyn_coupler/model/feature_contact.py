@@ -269,6 +269,85 @@ def _restitution_items(law, share: float) -> dict:
 SPHERE_TRIANGLE_LAWS = {"linear": _linear_items, "restitution": _restitution_items}
 
 
+class _Activation:
+    """Switches the sphere-triangle items of one coupling off while their points are far from their faces.
+
+    Every item costs the same per right-hand side whether it touches or not (Exudyn evaluates its markers
+    and geometry); most points of a pair are millimetres away from their faces for most of a run (the
+    other side of the slack, the cavity walls). Every ``activation_check_period_s`` the gaps of all the
+    coupling's points are computed from the node coordinates (one numpy evaluation), and an item is active
+    while its point is closer to its face than ``activation_gap_m`` (``activeConnector``). A point closes
+    that gap between two checks only at more than gap / period (15 m/s with the defaults; the fastest impact
+    in the paper's cases is 4.4 m/s); should an inactive point be found behind its face, the run fails
+    (:meth:`failure`) rather than go on with a missed contact.
+    """
+
+    def __init__(self, settings):
+        self.gap_m, self.period_s = settings.activation_gap_m, settings.activation_check_period_s
+        self.rows: list = []          # (object, point body, face body, point (node frame), start, normal, tangent, L)
+        self.pairs: list = []
+        self.next_check = -np.inf
+        self.failed: dict | None = None
+        self._arrays = None
+        self.switches = 0             # items switched on or off, for reports
+
+    def register(self, pair: "FeaturePair", system: System) -> None:
+        for e, (obj, _) in zip(pair.elements, pair.objects):
+            a, b = pair.model_body(e.point_body), pair.model_body(e.face_body)
+            self.rows.append((obj, a, b, e.point - system.bodies[a].node_ref, e.face_start - system.bodies[b].node_ref,
+                              e.normal, e.tangent, e.length_m, pair.pair.name))
+
+    def _finish(self, system: System) -> None:
+        def col(i):
+            return np.array([r[i] for r in self.rows], float)
+        idx = lambda i: np.array([[system.ode2_index(r[i], k) for k in range(3)] for r in self.rows], int).T
+        ref = lambda i: np.array([system.bodies[r[i]].node_ref for r in self.rows], float).T
+        self._arrays = {"ia": idx(1), "ib": idx(2), "ra": ref(1), "rb": ref(2), "p": col(3).T, "s": col(4).T,
+                        "n": col(5).T, "t": col(6).T, "L": col(7)}
+        self.objects = [r[0] for r in self.rows]
+        self.active = np.ones(len(self.rows), bool)
+
+    def gaps(self, q: np.ndarray) -> tuple:
+        """(gap along the face normal, whether the point faces its face) of every point at coordinates q."""
+        a = self._arrays
+        qa, qb = q[a["ia"]], q[a["ib"]]
+        ca, sa, cb, sb = np.cos(qa[2]), np.sin(qa[2]), np.cos(qb[2]), np.sin(qb[2])
+        dx = a["ra"][0] + qa[0] + ca * a["p"][0] - sa * a["p"][1] - (a["rb"][0] + qb[0] + cb * a["s"][0] - sb * a["s"][1])
+        dy = a["ra"][1] + qa[1] + sa * a["p"][0] + ca * a["p"][1] - (a["rb"][1] + qb[1] + sb * a["s"][0] + cb * a["s"][1])
+        gap = (cb * a["n"][0] - sb * a["n"][1]) * dx + (sb * a["n"][0] + cb * a["n"][1]) * dy
+        along = (cb * a["t"][0] - sb * a["t"][1]) * dx + (sb * a["t"][0] + cb * a["t"][1]) * dy
+        return gap, (along >= 0.0) & (along <= a["L"])
+
+    def install(self, system: System) -> None:
+        mbs, sd = system.mbs, system.mbs.systemData
+
+        def post_step(mbs_, t):
+            if t < self.next_check:
+                return
+            self.next_check = t + self.period_s
+            if self._arrays is None:
+                self._finish(system)
+            gap, facing = self.gaps(sd.GetODE2Coordinates())
+            missed = np.flatnonzero(~self.active & facing & (gap < 0.0))
+            if len(missed) and self.failed is None:
+                i = int(missed[0])
+                self.failed = {"reason": f"a switched-off contact point closed {self.gap_m * 1e3:g} mm within "
+                                         f"{self.period_s * 1e3:g} ms (gap {gap[i] * 1e3:.3g} mm)",
+                               "item": self.rows[i][8], "time": t,
+                               "hint": "lower contacts.feature.activation_check_period_s or raise activation_gap_m, "
+                                       "or set activation_gap_m: null"}
+            want = gap < self.gap_m
+            for i in np.flatnonzero(want != self.active):
+                mbs.SetObjectParameter(self.objects[i], "activeConnector", bool(want[i]))
+                self.switches += 1
+            self.active = want
+
+        system.on_post_step(post_step)
+
+    def failure(self) -> dict | None:
+        return self.failed
+
+
 @register
 class FeaturePair(ContactRealization):
     """One CF pair as contact points against faces, one ``ObjectContactSphereTriangle`` per point."""
@@ -330,9 +409,21 @@ class FeaturePair(ContactRealization):
                 markerNumbers=[m_sphere, m_face], nodeNumber=node, trianglePoints=pts, includeEdges=_END_EDGES,
                 sphereRadius=r, dynamicFriction=mu, frictionProportionalZone=v_reg, **law(self.normal, e.share), name=f"{self.prefix}{self.pair.name}_point{len(self.objects)}"))
             self.objects.append((obj, node))
+        if s.activation_gap_m is not None and self.objects:
+            key = ("feature_activation", self.prefix)
+            hub = system.shared.get(key)
+            if hub is None:
+                hub = system.shared[key] = _Activation(s)
+                hub.installed = False
+            hub.register(self, system)
+            self._activation = hub
 
     def bind(self, system: System) -> None:
         mbs = system.mbs
+        hub = getattr(self, "_activation", None)
+        if hub is not None and not hub.installed:
+            hub.install(system)
+            hub.installed = True
         self._data_index = np.array([int(mbs.systemData.GetNodeLTGData(node)[0]) for _, node in self.objects], int)
         for b in self.bodies:
             self._nodes[b] = system.nodes[system.bodies[self.model_body(b)].node]
@@ -401,3 +492,8 @@ class FeaturePair(ContactRealization):
 
     def counts(self) -> dict:
         return {"contact_points": len(self.elements)}
+
+    def failure(self) -> dict | None:
+        """A failure the realization found during the run (a missed contact), for the run monitor."""
+        hub = getattr(self, "_activation", None)
+        return hub.failure() if hub is not None else None

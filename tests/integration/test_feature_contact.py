@@ -213,3 +213,49 @@ def test_penetration_guard_follows_the_realization():
     with pytest.raises(ConfigError, match=r"contacts\.penetration_limit_m.*at most 0\.002 m for 'general_contact'"):
         penetration_limit(load_config("freight_detailed", ["contacts.realization=general_contact",
                                                            "contacts.penetration_limit_m=3e-3"]))
+
+
+def _run_metrics(case, extra):
+    r = __import__("exudyn_coupler.model.solve", fromlist=["run"]).run(load_config(case, extra), raise_on_failure=False)
+    return r
+
+
+def test_switching_far_items_off_changes_no_result(monkeypatch):
+    """Items of points more than activation_gap_m from their faces are switched off: the results are bitwise
+    those with every item on (an item out of contact adds exactly nothing), and items were switched."""
+    from exudyn_coupler.model import feature_contact
+    hubs = []
+    init = feature_contact._Activation.__init__
+
+    def keep(self, settings):
+        init(self, settings)
+        hubs.append(self)
+    monkeypatch.setattr(feature_contact._Activation, "__init__", keep)
+    base = ["excitation.cycles=0.2"]
+    off = _run_metrics("passenger_detailed", [*base, "contacts.feature.activation_gap_m=null"])
+    assert not hubs
+    on = _run_metrics("passenger_detailed", base)
+    (hub,) = hubs
+    assert hub.gap_m == 1.0e-3 and hub.period_s == 1.0e-4          # the shipped defaults
+    assert hub.switches > 10 and not hub.active.all()
+    assert on.meta["status"] == off.meta["status"] == "completed"
+    assert on.metrics == off.metrics
+    assert set(on.channels) == set(off.channels)
+    for k in on.channels:
+        assert np.array_equal(on.channels[k], off.channels[k]), k
+
+
+def test_a_missed_contact_fails_the_run():
+    """Checked too rarely for the approach speed, a switched-off point ends up behind its face: the run fails."""
+    r = _run_metrics("passenger_detailed", ["excitation.cycles=0.2", "contacts.feature.activation_gap_m=1e-5",
+                                            "contacts.feature.activation_check_period_s=5e-3"])
+    assert r.meta["status"] == "failed"
+    assert "switched-off contact point closed" in r.meta["error"]
+    assert "activation_check_period_s" in (r.meta.get("hint") or r.meta["error"])
+
+
+def test_activation_settings_are_checked():
+    with pytest.raises(ConfigError, match=r"contacts\.feature\.activation_gap_m"):
+        load_config("passenger_detailed", ["contacts.feature.activation_gap_m=-1"])
+    with pytest.raises(ConfigError, match=r"contacts\.feature\.activation_check_period_s"):
+        load_config("passenger_detailed", ["contacts.feature.activation_check_period_s=0"])
