@@ -2,11 +2,12 @@
 # cases (issue 10): ADAMS's IMPACT force k delta^e with its damping ramped up over d_max, and static and dynamic
 # friction with the stiction transition velocity 1e-2 m/s, which only the feature_laws realization computes;
 # against the default feature realization with the linear law and Coulomb friction. At 5 Hz the feature_laws
-# realization with the linear law is run too: its agreement with feature over the whole run.
+# realization with the linear law is run too (its agreement with feature over the whole run), and the law and the
+# friction changed one at a time.
 # Parameters: contactlaws defaults (docs/contact_laws.md: e = 2.2, d_max = 0.01 mm, c_max = 2e3 N s/m;
 # mu_s = 0.4, mu_d = 0.3, transition velocity 1 m/s, all assumptions in docs/assumptions.md).
 # The 0.5 Hz cases at the reproduction's step (exudyn_coupler.reproduce.STEP_S), listed first: they take longest.
-# Cost: 10 detailed runs; on 2 idle cores about 10 minutes.
+# Cost: 14 detailed runs; on 2 idle cores about 15 minutes.
 name: contact_law_paper
 description: detailed models, five cycles; the paper's impact law with static/dynamic friction (feature_laws) against the default
 base: passenger_detailed          # each case names its own base
@@ -17,6 +18,10 @@ cases:
   - {name: freight_05hz_laws_impact, base: freight_detailed, excitation.frequency_hz: 0.5, solver.step_s: 2.0e-5, contacts.realization: feature_laws, contacts.law: impact, contacts.friction.model: static_dynamic}
   - {name: passenger_05hz_feature_linear, base: passenger_detailed, excitation.frequency_hz: 0.5, solver.step_s: 5.0e-5}
   - {name: freight_05hz_feature_linear, base: freight_detailed, excitation.frequency_hz: 0.5, solver.step_s: 2.0e-5}
+  - {name: passenger_5hz_laws_impact_coulomb, base: passenger_detailed, excitation.frequency_hz: 5.0, contacts.realization: feature_laws, contacts.law: impact}
+  - {name: passenger_5hz_laws_linear_static_dynamic, base: passenger_detailed, excitation.frequency_hz: 5.0, contacts.realization: feature_laws, contacts.friction.model: static_dynamic}
+  - {name: freight_5hz_laws_impact_coulomb, base: freight_detailed, excitation.frequency_hz: 5.0, contacts.realization: feature_laws, contacts.law: impact}
+  - {name: freight_5hz_laws_linear_static_dynamic, base: freight_detailed, excitation.frequency_hz: 5.0, contacts.realization: feature_laws, contacts.friction.model: static_dynamic}
   - {name: passenger_5hz_feature_linear, base: passenger_detailed, excitation.frequency_hz: 5.0}
   - {name: passenger_5hz_laws_linear, base: passenger_detailed, excitation.frequency_hz: 5.0, contacts.realization: feature_laws}
   - {name: passenger_5hz_laws_impact, base: passenger_detailed, excitation.frequency_hz: 5.0, contacts.realization: feature_laws, contacts.law: impact, contacts.friction.model: static_dynamic}
