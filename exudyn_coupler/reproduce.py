@@ -59,10 +59,11 @@ def reproduction_overrides(coupling: str, model: str, frequency_hz: float, quick
 
 
 def _cost(case) -> float:
-    """Rough relative wall time, to start the longest cases first (steps, freight twice as many, at 0.5 Hz
-    the doubled step)."""
+    """Rough relative wall time, to start the longest cases first: steps (freight twice as many; the coarser
+    steps of STEP_S against the coupling's shipped one)."""
     c, m, f = case
-    return (40.0 if m == "detailed" else 1.0) * (2.0 if c == "freight" else 1.0) / f / (2.0 if case in STEP_S else 1.0)
+    shipped = 1.0e-5 if c == "freight" else 2.0e-5
+    return (40.0 if m == "detailed" else 1.0) * (2.0 if c == "freight" else 1.0) / f * shipped / STEP_S.get(case, shipped)
 
 
 def reproduction_study(quick: bool = False, extra: Sequence[str] = (), cases: Sequence[tuple] | None = None):

@@ -1,9 +1,10 @@
 # The solver step of the detailed 0.5 Hz cases over all five cycles (issue 10): the reproduction runs them at
-# twice the coupling's shipped step (exudyn_coupler.reproduce.STEP_S); this study repeats them at the shipped
-# step, so that the table holds the comparison of the step-resolved and the 1 ms statistics.
+# 2.5 (passenger) and 2 (freight) times the coupling's shipped step (exudyn_coupler.reproduce.STEP_S); this study
+# repeats them at the shipped step, so that the table holds the comparison of the step-resolved and the 1 ms
+# statistics. (4e-5 s for the passenger does not divide the 1e-4 s output period: its samples are irregular.)
 # Cost: 4 detailed runs of 10 s simulated; on 2 idle cores about 4 minutes.
 name: convergence_05hz
-description: detailed models at 0.5 Hz, five cycles; the reproduction's doubled step against the shipped step
+description: detailed models at 0.5 Hz, five cycles; the reproduction's coarser step against the shipped step
 base: passenger_detailed          # each case names its own base
 overrides:
   excitation.frequency_hz: 0.5

@@ -142,9 +142,10 @@ class FeatureContactSettings(_Strict):
     recommended_step: bool = Field(default=False, description="let the contact objects shrink the step to the "
                                    "estimated time of first contact (Exudyn's default True stops some runs at "
                                    "1e-8 s steps)")
-    activation_gap_m: float | None = Field(default=None, gt=0, le=0.05, description="feature: a contact item is "
-                                           "switched off while its point is farther than this from its face [m]; "
-                                           "null: every item always on")
+    activation_gap_m: float | None = Field(default=None, gt=0, le=0.05, description="feature (not feature_laws, "
+                                           "whose one object carries every point): a contact item is switched off "
+                                           "while its point is farther than this from its face [m]; null: every "
+                                           "item always on")
     activation_check_period_s: float = Field(default=2.0e-4, gt=0, le=1e-2, description="feature: how often the "
                                              "item switching is updated [s]; activation_gap_m / this is the fastest "
                                              "approach the switching follows")

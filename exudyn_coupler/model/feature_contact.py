@@ -277,9 +277,9 @@ class _Activation:
     other side of the slack, the cavity walls). Every ``activation_check_period_s`` the gaps of all the
     coupling's points are computed from the node coordinates (one numpy evaluation), and an item is active
     while its point is closer to its face than ``activation_gap_m`` (``activeConnector``). A point closes
-    that gap between two checks only at more than gap / period (15 m/s with the defaults; the fastest impact
-    in the paper's cases is 4.4 m/s); should an inactive point be found behind its face, the run fails
-    (:meth:`failure`) rather than go on with a missed contact.
+    that gap between two checks only at more than gap / period (10 m/s with the shipped 1 mm and 0.1 ms; the
+    fastest impact in the paper's cases is 4.4 m/s); should the sphere of a switched-off item be found touching
+    its face (or a face end), the run fails (:meth:`failure`) rather than go on with a missed contact.
     """
 
     def __init__(self, settings):
@@ -289,9 +289,10 @@ class _Activation:
         self.next_check = -np.inf
         self.failed: dict | None = None
         self._arrays = None
-        self.switches = 0             # items switched on or off, for reports
+        self.switched_on = self.switched_off = 0      # item switchings, for reports
 
     def register(self, pair: "FeaturePair", system: System) -> None:
+        self.radius_m = pair.settings.engagement_depth_m
         for e, (obj, _) in zip(pair.elements, pair.objects):
             a, b = pair.model_body(e.point_body), pair.model_body(e.face_body)
             self.rows.append((obj, a, b, e.point - system.bodies[a].node_ref, e.face_start - system.bodies[b].node_ref,
@@ -308,27 +309,40 @@ class _Activation:
         self.active = np.ones(len(self.rows), bool)
 
     def gaps(self, q: np.ndarray) -> tuple:
-        """(gap along the face normal, whether the point faces its face) of every point at coordinates q."""
-        a = self._arrays
+        """(gap of the point along the face normal, whether the item's sphere touches its face segment) at q.
+
+        The sphere (radius engagement_depth_m, centre r along the face normal of t = 0, turning with the point
+        body) touches where its centre is closer than r to the segment [start, start + L t], ends included.
+        """
+        a, r = self._arrays, self.radius_m
         qa, qb = q[a["ia"]], q[a["ib"]]
         ca, sa, cb, sb = np.cos(qa[2]), np.sin(qa[2]), np.cos(qb[2]), np.sin(qb[2])
-        dx = a["ra"][0] + qa[0] + ca * a["p"][0] - sa * a["p"][1] - (a["rb"][0] + qb[0] + cb * a["s"][0] - sb * a["s"][1])
-        dy = a["ra"][1] + qa[1] + sa * a["p"][0] + ca * a["p"][1] - (a["rb"][1] + qb[1] + sb * a["s"][0] + cb * a["s"][1])
-        gap = (cb * a["n"][0] - sb * a["n"][1]) * dx + (sb * a["n"][0] + cb * a["n"][1]) * dy
-        along = (cb * a["t"][0] - sb * a["t"][1]) * dx + (sb * a["t"][0] + cb * a["t"][1]) * dy
-        return gap, (along >= 0.0) & (along <= a["L"])
+        px = a["ra"][0] + qa[0] + ca * a["p"][0] - sa * a["p"][1]
+        py = a["ra"][1] + qa[1] + sa * a["p"][0] + ca * a["p"][1]
+        sx = a["rb"][0] + qb[0] + cb * a["s"][0] - sb * a["s"][1]
+        sy = a["rb"][1] + qb[1] + sb * a["s"][0] + cb * a["s"][1]
+        nx, ny = cb * a["n"][0] - sb * a["n"][1], sb * a["n"][0] + cb * a["n"][1]
+        tx, ty = cb * a["t"][0] - sb * a["t"][1], sb * a["t"][0] + cb * a["t"][1]
+        gap = nx * (px - sx) + ny * (py - sy)
+        cx = px + r * (ca * a["n"][0] - sa * a["n"][1])                   # sphere centre, fixed in the point body
+        cy = py + r * (sa * a["n"][0] + ca * a["n"][1])
+        along = np.clip(tx * (cx - sx) + ty * (cy - sy), 0.0, a["L"])
+        touching = np.hypot(cx - sx - along * tx, cy - sy - along * ty) < r
+        return gap, touching
 
     def install(self, system: System) -> None:
         mbs, sd = system.mbs, system.mbs.systemData
 
+        tolerance = 1e-9 * self.period_s                  # sums of steps fall short of the check times by rounding
+
         def post_step(mbs_, t):
-            if t < self.next_check:
+            if t < self.next_check - tolerance:
                 return
             self.next_check = t + self.period_s
             if self._arrays is None:
                 self._finish(system)
-            gap, facing = self.gaps(sd.GetODE2Coordinates())
-            missed = np.flatnonzero(~self.active & facing & (gap < 0.0))
+            gap, touching = self.gaps(sd.GetODE2Coordinates())
+            missed = np.flatnonzero(~self.active & touching)
             if len(missed) and self.failed is None:
                 i = int(missed[0])
                 self.failed = {"reason": f"a switched-off contact point closed {self.gap_m * 1e3:g} mm within "
@@ -339,7 +353,8 @@ class _Activation:
             want = gap < self.gap_m
             for i in np.flatnonzero(want != self.active):
                 mbs.SetObjectParameter(self.objects[i], "activeConnector", bool(want[i]))
-                self.switches += 1
+                self.switched_on += bool(want[i])
+                self.switched_off += not want[i]
             self.active = want
 
         system.on_post_step(post_step)

@@ -24,14 +24,12 @@ Geometry of one point (:func:`element_forces`, the same code for every backend)
     friction ``law(F_n, v_t)`` on the relative velocity of the two bodies' material
     points at the middle of the overlap, where both act.
 Exudyn items
-    One ``ObjectGenericODE2`` per pair over the nodes of its bodies (no mass, no
-    stiffness of its own) whose generalized force is the sum over the pair's points.
-    ``contacts.feature.law_functions: symbolic`` (default) records the code as an
-    Exudyn symbolic user function (a C++ expression tree); ``python`` evaluates it
-    with numpy over all points per call.  Exudyn differentiates the object
-    numerically for its Jacobian (the item's own, friction included).  The sensors
-    and the peak tracker read every body's (fx, fy, mz) by evaluating the same
-    function at the current state (one call per pair).
+    One ``ObjectGenericODE2`` per coupling (its CF pairs act on the same four bodies), no mass and no
+    stiffness of its own, whose generalized force sums all its points in one numpy call per right-hand
+    side; its ``jacobianUserFunction`` takes the finite differences of all coordinates and velocities in
+    one call on the stacked perturbed states.  The sensors and the peak tracker read every body's
+    (fx, fy, mz) by evaluating the same function at the current state, once per system time.  The item
+    switching of ``feature`` (``activation_gap_m``) does not apply: one object carries every point.
 
 Cost and agreement with ``feature``: docs/feature_contact.md.
 """

@@ -39,11 +39,27 @@ class RunMonitor:
         self.penetration_sources: list = []     # callables q -> (penetration, pair)
         self.penetration_limit_m = math.inf
         self.bounds: list = []                  # callables (t, q, v) -> failure dict | None
+        self.failure_sources: list = []         # callables () -> failure dict | None (contact realizations)
         self.stop_signal: int | None = None     # set by a SIGINT/SIGTERM handler during the solve
 
     def fail(self, reason: str, item: str, t: float, hint: str) -> None:
         self.failure = {"reason": reason, "item": item, "time": t, "hint": hint}
         raise FloatingPointError(reason)
+
+    def final_failure(self) -> str | None:
+        """After the solve: the reason of a failure recorded since the last sample, or None (the run then fails)."""
+        try:
+            self.check_failure_sources(self.t_last)
+        except FloatingPointError as exc:
+            return str(exc)
+        return None
+
+    def check_failure_sources(self, t: float) -> None:
+        """Stop on a failure a contact realization recorded (at every sample, and once after the solve)."""
+        for source in self.failure_sources:
+            res = source()
+            if res is not None:
+                self.fail(res["reason"], res["item"], res.get("time", t), res["hint"])
 
     def install(self, system: System) -> None:
         system.on_sample(lambda mbs, t, values: self.check(system, mbs, t, values))
@@ -59,6 +75,7 @@ class RunMonitor:
             self.progress(t, self.end_time_s)
         if values and not all(math.isfinite(v) for v in values):
             self.fail("contact force is not a number", "contacts", t, _NAN_HINT)
+        self.check_failure_sources(t)
         if t + 1e-12 < self.next_check:
             return
         self.next_check = t + self.check_period_s

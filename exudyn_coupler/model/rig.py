@@ -254,7 +254,7 @@ def build_rig(cfg: CaseConfig, progress: Callable[[float, float], None] | None =
     monitor.bounds = plausibility_bounds(system, cfg.limits, [(u.sf, u.facing, u.yoke, u.housing) for u in units],
                                          (excitation.law.scalar, excitation.ports["body"]))
     if detailed:
-        monitor.bounds.append(lambda t, q, v: next((f for c in coupling.pairs if (f := c.failure()) is not None), None))
+        monitor.failure_sources += [c.failure for c in coupling.pairs]
     return BuiltModel(cfg, system, assembly, realization, mated, laws, monitor, _items(cfg, system, assembly))
 
 

@@ -283,6 +283,8 @@ def run_model(model: BuiltModel, out_dir: str | Path | None = None, raise_on_fai
     if error is None and t_reached < cfg.end_time_s() - 1.5 * cfg.solver.output_sample_s:
         error = "the solver stopped before the end time"
     if error is None:
+        error = mon.final_failure()
+    if error is None:
         r.meta["status"] = "completed"
         r.meta["time_reached_s"] = t_reached
         if out_dir is not None:

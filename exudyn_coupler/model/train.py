@@ -109,6 +109,7 @@ def _monitor(system: System, cfg: TrainConfig, detailed: list) -> RunMonitor | N
     monitor.penetration_limit_m = min(penetration_limit(c) for c in cases)
     for d in detailed:
         monitor.penetration_sources.append(lambda q, d=d: d.penetration_now(system, q))
+        monitor.failure_sources += [c.failure for c in d.pair.pairs]
     return monitor
 
 
@@ -268,6 +269,8 @@ def solve_train(built: BuiltTrain, out_dir: str | Path | None = None, raise_on_f
     t_reached = float(t[-1]) if len(t) else 0.0
     if error is None and t_reached < cfg.solver.end_time_s - 1.5 * cfg.solver.output_sample_s:
         error = "the solver stopped before the end time"
+    if error is None and built.monitor is not None:
+        error = built.monitor.final_failure()
     meta.update(status="completed" if error is None else "failed", time_reached_s=t_reached)
     r = Result(cfg.name, t, ch, units, desc, metrics, meta, dict(cfg._raw))
     item = None

@@ -237,8 +237,10 @@ def test_switching_far_items_off_changes_no_result(monkeypatch):
     on = _run_metrics("passenger_detailed", base)
     (hub,) = hubs
     assert hub.gap_m == 1.0e-3 and hub.period_s == 1.0e-4          # the shipped defaults
-    assert hub.switches > 10 and not hub.active.all()
+    # items went off and came back on, while the pair carried its impacts
+    assert hub.switched_off > 10 and hub.switched_on > 10 and not hub.active.all()
     assert on.meta["status"] == off.meta["status"] == "completed"
+    assert on.metrics["max_longitudinal_contact_force_N"] > 1e5
     assert on.metrics == off.metrics
     assert set(on.channels) == set(off.channels)
     for k in on.channels:

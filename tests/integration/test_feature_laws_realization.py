@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import exudyn as exu
-from exudyn.itemInterface import LoadCoordinate
+from exudyn.itemInterface import CoordinateSpringDamper, LoadCoordinate
 
 from exudyn_coupler import geometry
 from exudyn_coupler.config import load_config
@@ -140,6 +140,44 @@ def test_jacobian_matches_central_differences():
         scale_q, scale_v = np.abs(dq).max() + 1e3, np.abs(dv).max() + 1.0
         assert np.abs(-J[:, j] - dq).max() < 1e-3 * scale_q, j
         assert np.abs(-Jv[:, j] - dv).max() < 1e-3 * scale_v, j
+
+
+def _settle(jacobian_ok: bool = True):
+    """Left knuckle pushed 2e5 N into the right one's nose, solved with 1 ms steps and full Newton.
+
+    At k h^2 / (4 m) = 2e9 * 1e-6 / 160 = 12.5 the Newton iteration converges only with the right Jacobian
+    (the smaller steps of the other tests converge with almost any)."""
+    system, cf5 = _knuckles(["contacts.laws.linear.damping_N_s_per_m=0.0"], fix=None)
+    system.fix("knuckle_right", (0, 1, 2))
+    system.fix("knuckle_left", (1, 2))
+    mbs = system.mbs
+    mbs.AddLoad(LoadCoordinate(markerNumber=system.coord("knuckle_left", 0), load=-2.0e5))
+    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[system.ground_coord, system.coord("knuckle_left", 0)],
+                                         stiffness=0.0, damping=4.0e4))
+    hub = system.shared[("feature_laws", "")]
+    if not jacobian_ok:
+        hub.jacobian = lambda q, v, f_q, f_v: np.zeros((hub.n, hub.n))
+    system.assemble()
+    cf5.bind(system)
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.endTime, ti.numberOfSteps, ti.verboseMode = 0.2, 200, 0          # the rebounds die out by 0.2 s
+    ti.newton.useModifiedNewton = False
+    ti.newton.maxIterations = 12
+    ti.adaptiveStep = False                     # a Newton failure stops the solve instead of cutting the step
+    ti.newton.numericalDifferentiation.doSystemWideDifferentiation = False
+    ss.solution.file.write = False
+    mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha)
+    x = mbs.systemData.GetODE2Coordinates()[system.ode2_index("knuckle_left", 0)]
+    gap0 = max(e.gap0_m for e in cf5.elements if e.normal[0] > 0)
+    return -x - gap0
+
+
+def test_stiff_steps_converge_with_the_objects_jacobian():
+    assert _settle() == pytest.approx(2.0e5 / K, rel=0.02)
+    # the control: without the contact's Jacobian the same solve does not converge
+    with pytest.raises(exu.ExudynError, match="SolveDynamic terminated"):
+        _settle(jacobian_ok=False)
 
 
 def _rebound(extra, v0):
