@@ -27,7 +27,7 @@ from typing import Callable, Sequence
 from .batch import Interrupted, execute, study_from_dict
 from .batch.casedir import case_state
 from .comparison import case_key
-from .config import parse_set_option
+from .config import load_config, parse_set_option
 from .results import Result, atomic_write_text
 
 __all__ = ["REPRODUCTION_CASES", "QUICK", "STEP_S", "reproduction_overrides", "reproduction_study", "reproduce",
@@ -58,12 +58,17 @@ def reproduction_overrides(coupling: str, model: str, frequency_hz: float, quick
     return over + list(extra)
 
 
+#: CPU time per step [us] of the three model kinds on the 2-core machine (full reproduction of 2026-12-15,
+#: docs/benchmarks.md): only used to start the longest cases first
+_US_PER_STEP = {"detailed": 175.0, ("conventional", "freight"): 20.0, ("conventional", "passenger"): 8.0}
+
+
 def _cost(case) -> float:
-    """Rough relative wall time, to start the longest cases first: steps (freight twice as many; the coarser
-    steps of STEP_S against the coupling's shipped one)."""
+    """Estimated wall time [us] of a reproduction case (its steps times the cost of one), to start the longest first."""
     c, m, f = case
-    shipped = 1.0e-5 if c == "freight" else 2.0e-5
-    return (40.0 if m == "detailed" else 1.0) * (2.0 if c == "freight" else 1.0) / f * shipped / STEP_S.get(case, shipped)
+    cfg = load_config(f"{c}_{m}", [f"excitation.frequency_hz={f}"])
+    step = STEP_S.get(case, cfg.solver.step_s)
+    return _US_PER_STEP.get(m, _US_PER_STEP.get((m, c), 20.0)) * cfg.end_time_s() / step
 
 
 def reproduction_study(quick: bool = False, extra: Sequence[str] = (), cases: Sequence[tuple] | None = None):

@@ -150,7 +150,7 @@ EXPECTED_FAILURES_FULL: dict = {
         "0.50 of the paper's 800 kN: at 0.5 Hz our couplers cross the 3 mm slack slowly and the contact force stays "
         "near the transmitted 400 kN; the paper's value needs impacts as violent as at 5 Hz (validation.md, Fig 13)",
     "contact_peak_freight_0.5Hz":
-        "0.43 of the paper's 1200 kN at 1 ms (phase range 400-918 kN, 937 kN step-resolved): one impact burst at "
+        "0.43 of the paper's 1200 kN at 1 ms (phase range 429-904 kN, 933 kN step-resolved): one impact burst at "
         "the slow slack crossing, which most 1 ms phases read between impacts; GeneralContact gave 1054 kN, and over "
         "one cycle both realizations range over 680-870 kN for a 0.75 mm shift of the initial slack (validation.md)",
     "ratio_passenger_longitudinal": "follows from the passenger contact peak at 5 Hz (1.42 F0 against 2-2.5 F0)",
