@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import numpy as np
 
-import exudyn as exu
 from exudyn.itemInterface import ObjectGenericODE2
 
 from ..errors import BuildError

@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import exudyn as exu
 from exudyn.itemInterface import CoordinateSpringDamper, LoadCoordinate
 
 from exudyn_coupler import geometry
@@ -18,7 +17,6 @@ from exudyn_coupler.errors import ConfigError, GeometryError
 from exudyn_coupler.model import build_model
 from exudyn_coupler.model.feature_contact import FeaturePair, pair_elements
 from exudyn_coupler.model.rig import contact_realizations
-from exudyn_coupler.model.system import System
 from exudyn_coupler.topology import CONTACT_PAIRS
 
 FEATURE = ["contacts.realization=feature", "solver.jacobian=analytic"]
@@ -88,35 +86,9 @@ def test_pair_stiffness_does_not_depend_on_the_faces_drawn(points):
     assert sum(e.share for e in pair_elements("CF1", mated, face) if e.normal[0] > 0.5) == pytest.approx(3.0)
 
 
-def _knuckle_pair(extra=(), velocities=None, realization="feature"):
-    """The two knuckles of the passenger pair at mid slack with their CF5 contact (System wrapper, no rig)."""
-    cfg, mated = _mated("passenger_detailed", extra, realization=realization)
-    (cf5,) = [c for c in contact_realizations(cfg, mated) if c.pair.name == "CF5"]
-    system = System("cf5")
-    for b in cf5.bodies:
-        shape = mated.bodies[b]
-        h = system.body_2d(b, shape.reference, 40.0, 40.0 * shape.radius_of_gyration_sq())
-        if velocities and b in velocities:
-            system.mbs.SetNodeParameter(system.nodes[h.node], "initialVelocities", velocities[b])
-    cf5.add(system)
-    return system, cf5
-
-
-def _solve(system, cf5, end_s, steps, spectral_radius=0.9):
-    system.assemble()
-    ss = exu.SimulationSettings()
-    ti = ss.timeIntegration
-    ti.endTime, ti.numberOfSteps, ti.verboseMode = end_s, steps, 0
-    ti.generalizedAlpha.spectralRadius = spectral_radius
-    ti.newton.numericalDifferentiation.doSystemWideDifferentiation = False
-    ss.solution.file.write = False
-    FeaturePair.tune_solver(cf5.settings, ss)
-    system.mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha)
-
-
 @pytest.mark.parametrize("realization", ["feature", "feature_laws"])
-def test_settled_nose_force_equals_pair_stiffness_times_penetration(realization):
-    system, cf5 = _knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0"], realization=realization)
+def test_settled_nose_force_equals_pair_stiffness_times_penetration(realization, knuckle_pair, solve_pair):
+    system, cf5 = knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0"], realization=realization)
     F, k = 2.0e5, 2.0e9
     system.fix("knuckle_right", (0, 1, 2))
     system.fix("knuckle_left", (1, 2))
@@ -125,8 +97,7 @@ def test_settled_nose_force_equals_pair_stiffness_times_penetration(realization)
     mbs.AddLoad(LoadCoordinate(markerNumber=system.coord("knuckle_left", 0), load=-F))
     mbs.AddObject(CoordinateSpringDamper(markerNumbers=[system.ground_coord, system.coord("knuckle_left", 0)],
                                          stiffness=0.0, damping=4.0e4))
-    _solve(system, cf5, 0.03, 3000)
-    cf5.bind(system)
+    solve_pair(system, cf5, 0.03, 3000)
     x = mbs.systemData.GetODE2Coordinates()[system.ode2_index("knuckle_left", 0)]
     gap0 = max(e.gap0_m for e in cf5.elements if e.normal[0] > 0)       # 0.75 mm nose gap at mid slack
     # both nose points engaged, each with half of the pair's 2e9 N/m: penetration F / k
@@ -139,11 +110,11 @@ def test_settled_nose_force_equals_pair_stiffness_times_penetration(realization)
 
 
 @pytest.mark.parametrize("realization", ["feature", "feature_laws"])
-def test_single_impact_conserves_momentum_and_energy(realization):
+def test_single_impact_conserves_momentum_and_energy(realization, knuckle_pair, solve_pair):
     v0 = -0.2                              # left knuckle towards the right one's nose face (draft side)
-    system, cf5 = _knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0", "contacts.friction.parameters.mu_d=0.0"],
+    system, cf5 = knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0", "contacts.friction.parameters.mu_d=0.0"],
                                 {"knuckle_left": [v0, 0.0, 0.0]}, realization=realization)
-    _solve(system, cf5, 0.012, 2400, spectral_radius=1.0)
+    solve_pair(system, cf5, 0.012, 2400, spectral_radius=1.0)
     v = system.mbs.systemData.GetODE2Coordinates_t()
     vl = [v[system.ode2_index("knuckle_left", i)] for i in range(3)]
     vr = [v[system.ode2_index("knuckle_right", i)] for i in range(3)]

@@ -20,14 +20,13 @@ from exudyn.itemInterface import CoordinateSpringDamper, LoadCoordinate
 from exudyn_coupler import geometry
 from exudyn_coupler.config import load_config
 from exudyn_coupler.contactlaws import create_friction_law, create_normal_law
-from exudyn_coupler.model.feature_contact import FeaturePair
 from exudyn_coupler.model.feature_laws import FeatureLawPair, element_forces
 from exudyn_coupler.model.rig import contact_realizations
 from exudyn_coupler.model.solve import run
-from exudyn_coupler.model.system import System
 from exudyn_coupler.ops import MATH_OPS, NUMPY_OPS
 
-LAWS = ["contacts.realization=feature_laws", "solver.jacobian=analytic"]
+LAWS_NAME = "feature_laws"
+LAWS = [f"contacts.realization={LAWS_NAME}", "solver.jacobian=analytic"]
 K = 2.0e9
 
 
@@ -87,39 +86,9 @@ def test_rounded_face_end_and_rotation():
     assert fr[:2] == pytest.approx(rot @ fa[:2], rel=1e-9)
 
 
-def _knuckles(extra=(), velocities=None, fix=(1, 2)):
-    """The passenger knuckles with their CF5 contact as feature_laws (System wrapper, no rig)."""
-    cfg = load_config("passenger_detailed", [*LAWS, *extra])
-    mated = geometry.build_mated_pair(geometry.load_contours(cfg.contour_path()), cfg.slacks.model_dump(), 0.5)
-    (cf5,) = [c for c in contact_realizations(cfg, mated) if c.pair.name == "CF5"]
+def test_jacobian_matches_central_differences(knuckle_pair):
+    system, cf5 = knuckle_pair(["contacts.law=impact", "contacts.friction.model=static_dynamic"], realization=LAWS_NAME)
     assert isinstance(cf5, FeatureLawPair)
-    system = System("cf5")
-    for b in cf5.bodies:
-        shape = mated.bodies[b]
-        h = system.body_2d(b, shape.reference, 40.0, 40.0 * shape.radius_of_gyration_sq())
-        if velocities and b in velocities:
-            system.mbs.SetNodeParameter(system.nodes[h.node], "initialVelocities", velocities[b])
-        if fix:
-            system.fix(b, fix)
-    cf5.add(system)
-    return system, cf5
-
-
-def _solve(system, cf5, end_s, steps, spectral_radius=1.0):
-    system.assemble()
-    cf5.bind(system)
-    ss = exu.SimulationSettings()
-    ti = ss.timeIntegration
-    ti.endTime, ti.numberOfSteps, ti.verboseMode = end_s, steps, 0
-    ti.generalizedAlpha.spectralRadius = spectral_radius
-    ti.newton.numericalDifferentiation.doSystemWideDifferentiation = False
-    ss.solution.file.write = False
-    FeaturePair.tune_solver(cf5.settings, ss)
-    system.mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha)
-
-
-def test_jacobian_matches_central_differences():
-    system, cf5 = _knuckles(["contacts.law=impact", "contacts.friction.model=static_dynamic"], fix=())
     hub = system.shared[("feature_laws", "")]
     n = hub.n
     rng = np.random.default_rng(1)
@@ -142,12 +111,12 @@ def test_jacobian_matches_central_differences():
         assert np.abs(-Jv[:, j] - dv).max() < 1e-3 * scale_v, j
 
 
-def _settle(jacobian_ok: bool = True):
+def _settle(knuckle_pair, jacobian_ok: bool = True):
     """Left knuckle pushed 2e5 N into the right one's nose, solved with 1 ms steps and full Newton.
 
     At k h^2 / (4 m) = 2e9 * 1e-6 / 160 = 12.5 the Newton iteration converges only with the right Jacobian
     (the smaller steps of the other tests converge with almost any)."""
-    system, cf5 = _knuckles(["contacts.laws.linear.damping_N_s_per_m=0.0"], fix=None)
+    system, cf5 = knuckle_pair(["contacts.laws.linear.damping_N_s_per_m=0.0"], realization=LAWS_NAME)
     system.fix("knuckle_right", (0, 1, 2))
     system.fix("knuckle_left", (1, 2))
     mbs = system.mbs
@@ -173,18 +142,19 @@ def _settle(jacobian_ok: bool = True):
     return -x - gap0
 
 
-def test_stiff_steps_converge_with_the_objects_jacobian():
-    assert _settle() == pytest.approx(2.0e5 / K, rel=0.02)
+def test_stiff_steps_converge_with_the_objects_jacobian(knuckle_pair):
+    assert _settle(knuckle_pair) == pytest.approx(2.0e5 / K, rel=0.02)
     # the control: without the contact's Jacobian the same solve does not converge
     with pytest.raises(exu.ExudynError, match="SolveDynamic terminated"):
-        _settle(jacobian_ok=False)
+        _settle(knuckle_pair, jacobian_ok=False)
 
 
-def _rebound(extra, v0):
+def _rebound(knuckle_pair, solve_pair, extra, v0):
     """Rebound over approach speed of the left knuckle's normal impact on the right one (x only, free)."""
-    system, cf5 = _knuckles(["contacts.friction.parameters.mu_d=0.0", *extra], {"knuckle_left": [-v0, 0.0, 0.0]})
+    system, cf5 = knuckle_pair(["contacts.friction.parameters.mu_d=0.0", *extra], {"knuckle_left": [-v0, 0.0, 0.0]},
+                               realization=LAWS_NAME, fix=(1, 2))
     # 0.75 mm to go at v0, then about 1 ms of contact
-    _solve(system, cf5, 0.75e-3 / v0 + 3e-3, 6000)
+    solve_pair(system, cf5, 0.75e-3 / v0 + 3e-3, 6000, spectral_radius=1.0)
     v = system.mbs.systemData.GetODE2Coordinates_t()
     vl, vr = v[system.ode2_index("knuckle_left", 0)], v[system.ode2_index("knuckle_right", 0)]
     assert vl + vr == pytest.approx(-v0, rel=1e-6)           # momentum
@@ -192,28 +162,28 @@ def _rebound(extra, v0):
 
 
 @pytest.mark.parametrize("v0", [0.3, 2.0])
-def test_impact_law_rebound_matches_its_restitution(v0):
+def test_impact_law_rebound_matches_its_restitution(v0, knuckle_pair, solve_pair):
     """The paper's IMPACT law with its defaults (c_max 2e3 N s/m ramped over d_max = 0.01 mm): e = 0.93-0.97."""
-    e, cf5 = _rebound(["contacts.law=impact"], v0)
+    e, cf5 = _rebound(knuckle_pair, solve_pair, ["contacts.law=impact"], v0)
     predicted = cf5.normal.restitution(v0, 20.0)        # two 40 kg knuckles: effective mass 20 kg
     assert 0.9 < predicted < 0.97
     # the prediction is a small-dissipation estimate, within (1 - e)^2 (tests/unit/test_contactlaws.py)
     assert e == pytest.approx(predicted, abs=(1.0 - predicted) ** 2 + 2e-3)
 
 
-def test_hunt_crossley_rebound_matches_its_restitution():
-    e, cf5 = _rebound(["contacts.law=hunt_crossley", "contacts.laws.hunt_crossley.restitution_coefficient=0.7"], 1.0)
+def test_hunt_crossley_rebound_matches_its_restitution(knuckle_pair, solve_pair):
+    e, cf5 = _rebound(knuckle_pair, solve_pair, ["contacts.law=hunt_crossley", "contacts.laws.hunt_crossley.restitution_coefficient=0.7"], 1.0)
     assert e == pytest.approx(cf5.normal.restitution(1.0, 20.0), abs=3e-3)
 
 
-def test_static_dynamic_friction_decelerates_a_sliding_knuckle():
+def test_static_dynamic_friction_decelerates_a_sliding_knuckle(knuckle_pair, solve_pair):
     """Left knuckle pressed onto the right one's nose (right knuckle fixed) and sliding along it at 2 m/s.
 
     Above the transition velocity the friction is mu_d F; the slip slows at mu_d F / m.
     """
     F, v0, T = 2.0e4, 2.0, 0.004            # slows to 1.4 m/s, above the 1 m/s transition velocity
-    system, cf5 = _knuckles(["contacts.law=impact", "contacts.friction.model=static_dynamic"],
-                            {"knuckle_left": [0.0, v0, 0.0]}, fix=None)
+    system, cf5 = knuckle_pair(["contacts.law=impact", "contacts.friction.model=static_dynamic"],
+                               {"knuckle_left": [0.0, v0, 0.0]}, realization=LAWS_NAME)
     system.fix("knuckle_right", (0, 1, 2))
     system.fix("knuckle_left", (2,))
     # start in contact: the left knuckle at its static penetration under F
@@ -222,7 +192,7 @@ def test_static_dynamic_friction_decelerates_a_sliding_knuckle():
     delta = (F / cf5.normal.p["stiffness_N_per_m"] / cf5.normal.p["reference_penetration_m"]) ** (
         1 / cf5.normal.p["exponent"]) * cf5.normal.p["reference_penetration_m"]
     system.mbs.SetNodeParameter(system.nodes["knuckle_left"], "initialCoordinates", [-(gap0 + delta), 0.0, 0.0])
-    _solve(system, cf5, T, 2000, spectral_radius=0.9)
+    solve_pair(system, cf5, T, 2000, spectral_radius=0.9)
     vy = system.mbs.systemData.GetODE2Coordinates_t()[system.ode2_index("knuckle_left", 1)]
     mu_d = cf5.friction.p["mu_d"]
     assert v0 - vy == pytest.approx(mu_d * F / 40.0 * T, rel=0.03)
