@@ -15,8 +15,13 @@ What is the model definition and therefore taken from the package (pure modules,
 What is written here (and not taken from Exudyn or the package's model layer): the kinematics of the
 bodies, the mass matrix, the joints, how the gears and the excitation act, and the contact force of
 one element (a sphere of radius ``engagement_depth_m`` behind the point against the face segment
-with its end points, linear spring-damper with regularized Coulomb friction, forces at the contact
-point), i.e. the equations docs/model.md and docs/feature_contact.md describe:
+with its end points, forces at the contact point), i.e. the equations docs/model.md and
+docs/feature_contact.md describe. The force laws of that element are the configured ones: the linear
+spring-damper with regularized Coulomb friction written here, or, for any other stateless normal law
+(the paper's ``impact``, ``hunt_crossley``, ``flores``) or the ``static_dynamic`` friction, the
+package's pure laws (``contactlaws``, numpy) applied to this file's penetration, penetration rate
+and slip speed, which checks the ``feature_laws`` realization's Exudyn side (its object, Jacobian and
+force readout), not the laws themselves:
 
 * housing right: 1-D, mass m_h, carries the excitation; housing left: fixed (passenger, J1);
 * yoke (1-D along x, J2/J5) with the coupler pinned at the yoke pin (J3/J4): coordinates
@@ -34,6 +39,8 @@ largest difference of the reaction series, as JSON::
 
     python benchmarks/peer_detailed_solve_ivp.py --horizon 0.06
     python benchmarks/peer_detailed_solve_ivp.py --horizon 0.06 --set contacts.laws.linear.damping_N_s_per_m=5e4
+    python benchmarks/peer_detailed_solve_ivp.py --horizon 0.06 --set contacts.realization=feature_laws \
+        --set contacts.law=impact --set contacts.friction.model=static_dynamic
 """
 
 from __future__ import annotations
@@ -71,9 +78,9 @@ class DetailedPeer:
     def __init__(self, cfg):
         if cfg.model != "detailed" or cfg.locking_spring.enabled:
             raise ValueError("the peer implements the detailed passenger model (fixed left housing) only")
-        if cfg.contacts.law != "linear" or cfg.contacts.friction.model != "coulomb" or cfg.contacts.pairs:
-            raise ValueError("the peer implements one linear contact law with Coulomb friction for every pair only "
-                             "(no contacts.pairs overrides)")
+        if cfg.contacts.pairs or cfg.contacts.law == "restitution":
+            raise ValueError("the peer implements one stateless contact law for every pair only "
+                             "(no contacts.pairs overrides, no restitution law)")
         b = cfg.bodies
         self.mated = geometry.build_mated_pair(geometry.load_contours(cfg.contour_path()), cfg.slacks.model_dump(),
                                                cfg.initial.slack_position)
@@ -94,7 +101,16 @@ class DetailedPeer:
 
     # -- contact elements as arrays -----------------------------------------------------------------
     def _contacts(self, cfg) -> None:
-        fs, lin, fr = cfg.contacts.feature, cfg.contacts.laws["linear"], cfg.contacts.friction.parameters
+        from exudyn_coupler import contactlaws
+
+        fs, fr = cfg.contacts.feature, cfg.contacts.friction
+        name, params = cfg.contacts.normal_law("CF1")
+        normal = contactlaws.create_normal_law(name, params)
+        friction = contactlaws.create_friction_law(fr.model, fr.parameters)
+        # the linear law with Coulomb friction written out here; any other law from contactlaws
+        self.normal_law = None if name == "linear" else normal
+        self.friction_law = None if fr.model == "coulomb" else friction
+        lin = normal.p if name == "linear" else {"stiffness_N_per_m": 0.0, "damping_N_s_per_m": 0.0}
         els = [e for p in geometry.pairs_present(self.mated.contours) for e in pair_elements(p, self.mated, fs)]
         self.n_el = len(els)
         r = fs.engagement_depth_m
@@ -106,10 +122,11 @@ class DetailedPeer:
         self.tangent = np.array([e.tangent for e in els])
         self.normal = np.array([e.normal for e in els])
         self.length = np.array([e.length_m for e in els])
-        self.k = np.array([lin["stiffness_N_per_m"] * e.share for e in els])
-        self.d = np.array([lin["damping_N_s_per_m"] * e.share for e in els])
+        self.share = np.array([e.share for e in els])
+        self.k = lin["stiffness_N_per_m"] * self.share
+        self.d = lin["damping_N_s_per_m"] * self.share
         self.r = r
-        self.mu, self.v_reg = fr["mu_d"], fr["stiction_velocity_m_s"]
+        self.mu, self.v_reg = friction.p["mu_d"], friction.p["stiction_velocity_m_s"]
         # sign of each element's force on the left coupler (+1 point body, -1 face body, 0 neither)
         self.on_left_coupler = (np.array([b == "coupler_left" for b in self.P], float)
                                 - np.array([b == "coupler_left" for b in self.F], float))
@@ -156,11 +173,18 @@ class DetailedPeer:
         velF = vF + wF[:, None] * np.stack([-rF[:, 1], rF[:, 0]], axis=1)
         dv = velP - velF
         vn = (dv * n).sum(axis=1)                          # > 0 separating
-        fn = np.where(gap < 0.0, self.k * (-gap) - self.d * vn, 0.0)
+        if self.normal_law is None:
+            fn = np.where(gap < 0.0, self.k * (-gap) - self.d * vn, 0.0)
+        else:
+            fn = self.share * self.normal_law.force(-gap, -vn)
         vt = dv - vn[:, None] * n
         speed = np.hypot(vt[:, 0], vt[:, 1])
-        scale = np.where(speed < self.v_reg, 1.0 / self.v_reg, 1.0 / np.where(speed > 0, speed, 1.0))
-        ft = -(self.mu * fn * scale)[:, None] * vt
+        if self.friction_law is None:
+            scale = np.where(speed < self.v_reg, 1.0 / self.v_reg, 1.0 / np.where(speed > 0, speed, 1.0))
+            ft = -(self.mu * fn * scale)[:, None] * vt
+        else:                                              # -mu(|v_t|) F_n along the slip direction
+            unit = vt / np.where(speed > 0, speed, 1.0)[:, None]
+            ft = self.friction_law.force(fn, speed)[:, None] * unit
         f = fn[:, None] * n + ft
         return cp, f, gap
 
