@@ -7,7 +7,7 @@
 # Parameters: contactlaws defaults (docs/contact_laws.md: e = 2.2, d_max = 0.01 mm, c_max = 2e3 N s/m;
 # mu_s = 0.4, mu_d = 0.3, transition velocity 1 m/s, all assumptions in docs/assumptions.md).
 # The 0.5 Hz cases at the reproduction's step (exudyn_coupler.reproduce.STEP_S), listed first: they take longest.
-# Cost: 14 detailed runs; on 2 idle cores about 15 minutes.
+# Cost: 14 detailed runs; on 2 cores about 12 minutes.
 name: contact_law_paper
 description: detailed models, five cycles; the paper's impact law with static/dynamic friction (feature_laws) against the default
 base: passenger_detailed          # each case names its own base
