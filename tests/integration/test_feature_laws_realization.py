@@ -235,3 +235,14 @@ def test_bad_input_is_named():
     with pytest.raises(ConfigError, match=r"contacts\.law: 'feature_laws' computes \['linear', 'impact', "
                                           r"'hunt_crossley', 'flores'\].*'feature' computes it"):
         contact_realizations(cfg, mated)
+
+
+def test_a_pair_of_its_own_law_gets_its_own_group():
+    """contacts.pairs.CF5.law = impact, the rest linear: one object, two groups of points with their laws."""
+    from exudyn_coupler.model import build_model
+    model = build_model(load_config("passenger_detailed", [*LAWS, "contacts.pairs={CF5: {law: impact}}"]))
+    hub = model.system.shared[("feature_laws", "")]
+    groups = {key[0]: len(g.consts) for key, g in hub.groups.items()}
+    n_cf5 = len(model.contacts["CF5"].elements)
+    assert groups == {"linear": sum(len(c.elements) for c in model.contacts.values()) - n_cf5, "impact": n_cf5}
+    assert all(c.objects[0][0] == hub.obj for c in model.contacts.values())
