@@ -66,9 +66,8 @@ _US_PER_STEP = {"detailed": 175.0, ("conventional", "freight"): 20.0, ("conventi
 def _cost(case) -> float:
     """Estimated wall time [us] of a reproduction case (its steps times the cost of one), to start the longest first."""
     c, m, f = case
-    cfg = load_config(f"{c}_{m}", [f"excitation.frequency_hz={f}"])
-    step = STEP_S.get(case, cfg.solver.step_s)
-    return _US_PER_STEP.get(m, _US_PER_STEP.get((m, c), 20.0)) * cfg.end_time_s() / step
+    cfg = load_config(f"{c}_{m}", reproduction_overrides(c, m, f, quick=False))
+    return _US_PER_STEP.get(m, _US_PER_STEP.get((m, c), 20.0)) * cfg.end_time_s() / cfg.solver.step_s
 
 
 def reproduction_study(quick: bool = False, extra: Sequence[str] = (), cases: Sequence[tuple] | None = None):

@@ -122,7 +122,7 @@ class ContactRealization(abc.ABC):
 
     def failure(self) -> dict | None:
         """A failure found by the realization during the run (``reason``, ``item``, ``time``, ``hint``), or None;
-        the run monitor checks it with its bounds."""
+        the run monitor checks it at every sample and after the solve (``RunMonitor.failure_sources``)."""
         return None
 
 

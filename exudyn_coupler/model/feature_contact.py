@@ -284,15 +284,15 @@ class _Activation:
 
     def __init__(self, settings):
         self.gap_m, self.period_s = settings.activation_gap_m, settings.activation_check_period_s
-        self.rows: list = []          # (object, point body, face body, point (node frame), start, normal, tangent, L)
-        self.pairs: list = []
+        self.radius_m = settings.engagement_depth_m
+        self.rows: list = []          # (object, point body, face body, point (node frame), start, normal, tangent, L, pair)
+        self.installed = False
         self.next_check = -np.inf
         self.failed: dict | None = None
         self._arrays = None
         self.switched_on = self.switched_off = 0      # item switchings, for reports
 
     def register(self, pair: "FeaturePair", system: System) -> None:
-        self.radius_m = pair.settings.engagement_depth_m
         for e, (obj, _) in zip(pair.elements, pair.objects):
             a, b = pair.model_body(e.point_body), pair.model_body(e.face_body)
             self.rows.append((obj, a, b, e.point - system.bodies[a].node_ref, e.face_start - system.bodies[b].node_ref,
@@ -331,6 +331,10 @@ class _Activation:
         return gap, touching
 
     def install(self, system: System) -> None:
+        """Add the switching to the system's post-step hooks (once, whichever of the coupling's pairs binds first)."""
+        if self.installed:
+            return
+        self.installed = True
         mbs, sd = system.mbs, system.mbs.systemData
 
         tolerance = 1e-9 * self.period_s                  # sums of steps fall short of the check times by rounding
@@ -387,6 +391,7 @@ class FeaturePair(ContactRealization):
         self._nodes: dict = {}
         self._cache = None
         self._arrays = None
+        self._activation: _Activation | None = None
 
     @classmethod
     def tune_solver(cls, settings, ss) -> None:
@@ -426,19 +431,15 @@ class FeaturePair(ContactRealization):
             self.objects.append((obj, node))
         if s.activation_gap_m is not None and self.objects:
             key = ("feature_activation", self.prefix)
-            hub = system.shared.get(key)
-            if hub is None:
-                hub = system.shared[key] = _Activation(s)
-                hub.installed = False
-            hub.register(self, system)
-            self._activation = hub
+            if key not in system.shared:
+                system.shared[key] = _Activation(s)
+            self._activation = system.shared[key]
+            self._activation.register(self, system)
 
     def bind(self, system: System) -> None:
         mbs = system.mbs
-        hub = getattr(self, "_activation", None)
-        if hub is not None and not hub.installed:
-            hub.install(system)
-            hub.installed = True
+        if self._activation is not None:
+            self._activation.install(system)
         self._data_index = np.array([int(mbs.systemData.GetNodeLTGData(node)[0]) for _, node in self.objects], int)
         for b in self.bodies:
             self._nodes[b] = system.nodes[system.bodies[self.model_body(b)].node]
@@ -510,5 +511,4 @@ class FeaturePair(ContactRealization):
 
     def failure(self) -> dict | None:
         """A failure the realization found during the run (a missed contact), for the run monitor."""
-        hub = getattr(self, "_activation", None)
-        return hub.failure() if hub is not None else None
+        return self._activation.failure() if self._activation is not None else None

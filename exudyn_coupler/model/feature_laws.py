@@ -42,7 +42,7 @@ from exudyn.itemInterface import ObjectGenericODE2
 
 from ..errors import BuildError
 from ..ops import NUMPY_OPS, Ops
-from .contact import register
+from .contact import ContactRealization, register
 from .feature_contact import FeaturePair
 from .system import POSE_INDEX, System
 
@@ -168,6 +168,7 @@ class _CouplingForces:
         self.groups: dict = {}
         self._finished = False
         self._cache = None
+        self._ltg = None                  # the object's coordinates in the system's (after assembly)
         n = self.n
 
         def force(mbs, t, itemNumber, q, q_t):
@@ -225,7 +226,7 @@ class _CouplingForces:
         if self._cache is not None and self._cache[0] == t:
             return self._cache[1]
         self._finish()
-        if not hasattr(self, "_ltg"):
+        if self._ltg is None:
             self._ltg = np.array(sd.GetObjectLTGODE2(self.obj), int)
         Q, V = sd.GetODE2Coordinates()[self._ltg][None], sd.GetODE2Coordinates_t()[self._ltg][None]
         out = {}
@@ -278,7 +279,7 @@ class FeatureLawPair(FeaturePair):
         self.objects = [(hub.obj, None)]
 
     def bind(self, system: System) -> None:
-        self._mbs = system.mbs
+        """Nothing to bind: the coupling's object reads the system state itself (not FeaturePair's items)."""
 
     def _forces(self) -> dict:
         if not self.objects:
@@ -287,9 +288,5 @@ class FeatureLawPair(FeaturePair):
         return {b: [float(fa[k, as_point].sum() + fb[k, as_face].sum()) for k in range(3)]
                 for b, (as_point, as_face) in self._mine.items()}
 
-    def force_xy_on(self, body: str) -> tuple:
-        f = self._forces()[body]
-        return f[0], f[1]
-
-    def counts(self) -> dict:
-        return {"contact_points": len(self.elements)}
+    #: the protocol's (fx, fy) of force_on, not FeaturePair's read of the sphere-triangle items
+    force_xy_on = ContactRealization.force_xy_on
