@@ -31,7 +31,10 @@ locking_spring:
   stiffness_N_per_m: 50.0e+6
   damping_N_s_per_m: 0.0
 solver:
-  # the freight impacts (up to 4.4 m/s across the 15 mm slack) need half the passenger step: halving
-  # 2e-5 s changes the peak reaction by 6.7 %, halving 1e-5 s by 0.2 % (docs/validation.md)
+  # the freight impacts (up to 4.4 m/s across the 15 mm slack) are resolved at half the passenger step.
+  # With the feature contacts, halving 1e-5 s moves the 5 Hz peak reaction by 0.04 % and doubling it by
+  # 0.07 %; the contact peaks move within their spread over the initial slack position either way
+  # (docs/validation.md, "Convergence over all five cycles" and "A coarser 5 Hz step"). The package's
+  # published freight numbers are at 1e-5 s.
   step_s: 1.0e-5
   output_sample_s: 1.0e-4
