@@ -17,7 +17,7 @@ Friction: slip velocity v [m/s] of the body the force acts on, relative to the o
 Laws: :data:`NORMAL_LAWS` ``linear``, ``impact`` (ADAMS IMPACT, the paper's),
 ``hunt_crossley`` and ``flores`` (restitution-based, chi fixed at a reference velocity),
 ``restitution`` (chi from the impact velocity of each contact); :data:`FRICTION_LAWS`
-``static_dynamic``. Power laws are written k delta_ref (delta/delta_ref)^e, so the
+``coulomb`` (regularized, one coefficient: the shipped default) and ``static_dynamic`` (the paper's). Power laws are written k delta_ref (delta/delta_ref)^e, so the
 stiffness k [N/m] keeps its unit for any exponent. Each normal law predicts the
 restitution of a free two-body impact without time integration
 (:func:`impact_energy_loss`). Formulas, sources and checks: docs/contact_laws.md.

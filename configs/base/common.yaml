@@ -12,7 +12,8 @@ contacts:
       # paper 3.2.3: damping 0.0001 % of the stiffness value -> 1e-6 * 2e9 = 2e3 N s/m
       damping_N_s_per_m: 2.0e+3
   friction:
-    # regularized Coulomb friction with one coefficient: what both contact realizations (Exudyn's C++ contacts) compute
+    # regularized Coulomb friction with one coefficient: what the C++ realizations (general_contact, feature)
+    # compute; feature_laws also computes the paper's static_dynamic friction (docs/contact_laws.md)
     model: coulomb
     parameters:
       # assumption (Table 4 not in the text): steel on steel, dynamic coefficient 0.2-0.4 [63, 64];
@@ -25,8 +26,8 @@ contacts:
   # deeper the spheres leave their faces), feature 0.8 of its 5 mm engagement depth (4 mm)
   penetration_limit_m: null
   penetration_check_period_s: 1.0e-3
-  # feature (docs/feature_contact.md): the paper's stiffness per contact pair, 2.4x faster per step than
-  # general_contact, the reference realization (equivalence: docs/feature_contact.md)
+  # feature (docs/feature_contact.md): the paper's stiffness per contact pair, 3.4x faster per passenger step
+  # than general_contact, the reference realization (equivalence: docs/feature_contact.md)
   realization: feature
   general_contact:
     # numerical choices, justified by the convergence study in docs/validation.md

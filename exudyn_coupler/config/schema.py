@@ -125,8 +125,8 @@ class FeatureContactSettings(_Strict):
                              "meet [m] (above the 15 mm free play of the freight pair, below the 40 mm wall spacing "
                              "of the knuckle cavities)")
     engagement_depth_m: float = Field(default=5.0e-3, gt=0, le=0.02, description="depth below which a point stops "
-                                      "acting on its face [m]: the radius of the contact sphere, above the "
-                                      "penetration limit (2 mm) so no engaged point passes through its face")
+                                      "acting on its face [m]: the radius of the contact sphere; the penetration "
+                                      "guard is 0.8 of it, so no engaged point passes through its face")
     points_per_face_pair: Literal[1, 2] = Field(default=2, description="contact points per pair of facing faces: "
                                                 "2 at the ends of their overlap (rotational stiffness of the "
                                                 "contact), or 1 at its middle [-]")
@@ -142,11 +142,11 @@ class FeatureContactSettings(_Strict):
     recommended_step: bool = Field(default=False, description="let the contact objects shrink the step to the "
                                    "estimated time of first contact (Exudyn's default True stops some runs at "
                                    "1e-8 s steps)")
-    activation_gap_m: float | None = Field(default=None, gt=0, le=0.05, description="feature (not feature_laws, "
+    activation_gap_m: float | None = Field(default=1.0e-3, gt=0, le=0.05, description="feature (not feature_laws, "
                                            "whose one object carries every point): a contact item is switched off "
                                            "while its point is farther than this from its face [m]; null: every "
                                            "item always on")
-    activation_check_period_s: float = Field(default=2.0e-4, gt=0, le=1e-2, description="feature: how often the "
+    activation_check_period_s: float = Field(default=1.0e-4, gt=0, le=1e-2, description="feature: how often the "
                                              "item switching is updated [s]; activation_gap_m / this is the fastest "
                                              "approach the switching follows")
 
@@ -165,11 +165,11 @@ class Contacts(_Strict):
     """
 
     realization: Literal["general_contact", "feature", "feature_laws"] = Field(
-        default="general_contact", description="how the contact pairs are computed (model.contact.REALIZATIONS); "
+        default="feature", description="how the contact pairs are computed (model.contact.REALIZATIONS); "
                                                "each realization has its settings section of the same name, "
                                                "feature_laws shares feature's")
     law: str = Field(default="linear", description="normal contact law of every pair (contactlaws.NORMAL_LAWS: "
-                                                   "linear, impact, hunt_crossley, flores)")
+                                                   "linear, impact, restitution, hunt_crossley, flores)")
     laws: dict[str, dict[str, Any]] = Field(default_factory=dict, description="parameters of the normal contact "
                                             "laws by law name; a law without an entry takes its defaults")
     friction: LawChoice = Field(default_factory=lambda: LawChoice(model="coulomb"),
