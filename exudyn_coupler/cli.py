@@ -49,10 +49,14 @@ def _add_set(p: argparse.ArgumentParser) -> None:
 # ---------------------------------------------------------------------------------------------
 def _validate_args(p):
     p.add_argument("configs", nargs="+", help="config files or shipped case names")
+    p.add_argument("--no-build", action="store_true",
+                   help="check the file only; by default the model is also built (no solving), which checks what "
+                        "needs the geometry and the Exudyn layer: contact laws against the realization, contact faces")
     _add_set(p)
 
 
-@command("validate", "check configuration files (schema, physical checks, draft gear parameters)", args=_validate_args)
+@command("validate", "check configuration files (schema, physical checks, draft gear parameters) and build their "
+                     "models", args=_validate_args)
 def _validate(args) -> int:
     from .config import load_config
 
@@ -60,11 +64,18 @@ def _validate(args) -> int:
     for name in args.configs:
         try:
             cfg = load_config(name, args.overrides)
+            built = ""
+            if not args.no_build:
+                from .model import build_model
+
+                model = build_model(cfg)
+                built = f", built ({model.mbs.systemData.NumberOfObjects()} Exudyn objects)"
             print(f"OK   {name}: case '{cfg.case}', {cfg.coupling} {cfg.model}, "
-                  f"{cfg.excitation.frequency_hz:g} Hz, sha256 {cfg.sha256()[:12]}")
-        except ConfigError as exc:
+                  f"{cfg.excitation.frequency_hz:g} Hz, sha256 {cfg.sha256()[:12]}{built}")
+        except ExudynCouplerError as exc:
             bad += 1
-            print(f"FAIL {exc}", file=sys.stderr)
+            kind = "configuration error" if isinstance(exc, ConfigError) else type(exc).__name__
+            print(f"FAIL {kind}: {exc}", file=sys.stderr)
     return 2 if bad else 0
 
 

@@ -203,6 +203,12 @@ class Contacts(_Strict):
         over = self.pairs.get(pair)
         return f"contacts.pairs.{pair}.law" if over is not None and over.law is not None else "contacts.law"
 
+    def friction_path(self, pair: str) -> str:
+        """Key path of the friction law choice that applies to ``pair`` (for messages)."""
+        over = self.pairs.get(pair)
+        return (f"contacts.pairs.{pair}.friction.model" if over is not None and over.friction is not None
+                else "contacts.friction.model")
+
     def settings_section(self) -> str:
         """Name of the settings section of the chosen realization (``feature_laws`` uses ``feature``'s)."""
         return _SETTINGS_SECTION.get(self.realization, self.realization)

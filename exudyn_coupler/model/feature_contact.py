@@ -48,7 +48,7 @@ from ..errors import GeometryError
 from ..geometry import MatedPair
 from ..topology import CONTACT_PAIRS
 from .contact import ContactRealization, register
-from .gc_mesh import contact_meshes
+from .gc_mesh import contact_meshes, missing_faces_error
 from .system import System
 
 __all__ = ["ContactElement", "pair_elements", "element_gaps", "FeaturePair", "SPHERE_TRIANGLE_LAWS"]
@@ -173,8 +173,7 @@ def pair_elements(pair: str, mated: MatedPair, settings) -> list[ContactElement]
     """
     meshes = contact_meshes(mated, sphere_radius_m=0.0, sphere_spacing_m=1.0e3, end_margin_m=0.0, pairs=[pair])
     if pair not in meshes:
-        raise GeometryError(f"{mated.contours.source}: contact pair {pair} has no faces in this contour set "
-                            f"(no feature of kind '{CONTACT_PAIRS[pair].kind}' on its bodies)")
+        raise missing_faces_error(pair, mated)
     elements = []
     for spheres, faces in meshes[pair].groups:
         for face_pair in _elements_of_group(spheres, faces, mated, settings):

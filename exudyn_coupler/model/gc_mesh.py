@@ -15,10 +15,11 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..errors import GeometryError
 from ..geometry import BodyShape, ContourSet, Feature, MatedPair
 from ..topology import CONTACT_PAIRS
 
-__all__ = ["SphereSet", "FaceSet", "PairMesh", "contact_meshes", "pair_penetration"]
+__all__ = ["SphereSet", "FaceSet", "PairMesh", "contact_meshes", "missing_faces_error", "pair_penetration"]
 
 
 @dataclass
@@ -84,6 +85,21 @@ def _edges_of(body: BodyShape, contours: ContourSet, kind: str, spheres: bool):
             continue
         if _sphere_side(feat, body.name) == spheres:
             yield fname, p0, p1
+
+
+def missing_faces_error(pair: str, mated: MatedPair) -> GeometryError:
+    """The error for a pair whose feature kind occurs in the contours but which has no faces to meet.
+
+    :func:`contact_meshes` leaves such a pair out; a realization that would then build no contact for it
+    raises this instead (a contact silently missing would be wrong physics).
+    """
+    spec = CONTACT_PAIRS[pair]
+    cs = mated.contours
+    sides = " or ".join(f"{a} (spheres side) against {b}" for a, b in spec.combos)
+    tagged = sorted(n for n, f in cs.features.items() if f.pair == spec.kind)
+    return GeometryError(f"{cs.source}: contact pair {pair} has no faces to meet (geometry.contour): its kind "
+                         f"'{spec.kind}' needs outline edges tagged with its features ({', '.join(tagged)}) on "
+                         f"{sides}, on both bodies")
 
 
 def contact_meshes(mated: MatedPair, sphere_radius_m: float, sphere_spacing_m: float,

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .contact import ContactRealization, register
-from .gc_mesh import FaceSet, contact_meshes, pair_penetration
+from .gc_mesh import FaceSet, contact_meshes, missing_faces_error, pair_penetration
 from .system import System
 
 __all__ = ["GeneralContactPair"]
@@ -43,6 +43,8 @@ class GeneralContactPair(ContactRealization):
         meshes = contact_meshes(self.mated, s.sphere_radius_m, s.sphere_spacing_m, s.end_margin_m,
                                 pairs=[self.pair.name])
         self.mesh = meshes.get(self.pair.name)
+        if self.mesh is None and any(f.pair == self.pair.kind for f in self.mated.contours.features.values()):
+            raise missing_faces_error(self.pair.name, self.mated)
         self.gc = None
         self._ltg: dict = {}
 

@@ -15,6 +15,7 @@ from typing import Any, Callable
 
 from .. import contactlaws, draftgear, geometry
 from ..config import CaseConfig, excitation_law
+from ..config.provenance import _with_source
 from ..errors import ConfigError, Problem
 from ..topology import CONTACT_PAIRS, FREE_HOUSING_JOINT, SIDES, UNIT_GEAR, body
 from .component import Assembly
@@ -133,15 +134,16 @@ def contact_realizations(cfg: CaseConfig, mated, prefix: str = "") -> list:
         name, params = c.normal_law(p)
         fr = c.friction_law(p)
         for kind, chosen, allowed, path in (("normal contact law", name, cls.normal_laws, c.law_path(p)),
-                                            ("friction law", fr.model, cls.friction_laws, "contacts.friction.model")):
+                                            ("friction law", fr.model, cls.friction_laws, c.friction_path(p))):
             if chosen not in allowed:
                 others = [n for n, k in REALIZATIONS.items()
                           if chosen in (k.normal_laws if kind == "normal contact law" else k.friction_laws)]
                 where = (f"contacts.realization {' or '.join(repr(o) for o in others)} computes it" if others
                          else "no contacts.realization computes it")
+                problem = Problem(path, f"'{c.realization}' computes {list(allowed)}; choose one of them, or: {where}",
+                                  chosen)
                 raise ConfigError(f"contact realization '{c.realization}' cannot compute the {kind} '{chosen}'",
-                                  cfg.source_file, [Problem(path, f"'{c.realization}' computes {list(allowed)}; "
-                                                    f"choose one of them, or: {where}", chosen)])
+                                  cfg.source_file, [_with_source(problem, cfg._provenance, cfg.source_file)])
         out.append(create_realization(c.realization, CONTACT_PAIRS[p], mated, contactlaws.create_normal_law(name, params),
                                       contactlaws.create_friction_law(fr.model, fr.parameters), settings,
                                       prefix=prefix))

@@ -1,0 +1,103 @@
+"""Issue 10 item 6: bad contact input is refused with the file, the key path and the value.
+
+A law out of range, a law the chosen realization cannot compute (common or per pair, normal or friction), and
+a pair whose contour has no faces to meet, for every realization; and ``exudyn-coupler validate`` reports the
+ones that only building the model can find.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from exudyn_coupler.cli import main
+from exudyn_coupler.config import load_config
+from exudyn_coupler.config.paths import geometry_dir
+from exudyn_coupler.errors import ConfigError, GeometryError
+from exudyn_coupler.model import build_model
+
+CASE_FILE = re.escape(str(Path("configs") / "passenger_detailed.yaml"))
+
+
+def _refused(overrides) -> str:
+    with pytest.raises(ConfigError) as info:
+        build_model(load_config("passenger_detailed", overrides))
+    return str(info.value)
+
+
+@pytest.mark.parametrize("overrides, path, value, realization, computes", [
+    (["contacts.realization=general_contact", "contacts.law=impact"], "contacts.law", "impact",
+     "general_contact", r"\['linear'\]"),
+    (["contacts.law=hunt_crossley", "contacts.laws.hunt_crossley.restitution_coefficient=0.8"], "contacts.law",
+     "hunt_crossley", "feature", r"\['linear', 'restitution'\]"),
+    (["contacts.pairs.CF5.law=impact"], "contacts.pairs.CF5.law", "impact", "feature",
+     r"\['linear', 'restitution'\]"),
+    (["contacts.pairs.CF5.friction.model=static_dynamic"], "contacts.pairs.CF5.friction.model", "static_dynamic",
+     "feature", r"\['coulomb'\]"),
+    (["contacts.realization=general_contact", "contacts.friction.model=static_dynamic"], "contacts.friction.model",
+     "static_dynamic", "general_contact", r"\['coulomb'\]"),
+])
+def test_a_law_the_realization_cannot_compute_is_named(overrides, path, value, realization, computes):
+    msg = _refused(overrides)
+    assert re.search(CASE_FILE, msg), msg
+    assert f"contact realization '{realization}' cannot compute" in msg
+    assert re.search(rf"{re.escape(path)}: '{realization}' computes {computes}; choose one of them, or: "
+                     rf"contacts\.realization 'feature_laws' computes it \[set in --set\] \(got '{value}'\)", msg), msg
+
+
+def test_the_paper_law_is_accepted_where_it_can_be_computed():
+    model = build_model(load_config("passenger_detailed", ["contacts.realization=feature_laws", "contacts.law=impact",
+                                                           "contacts.friction.model=static_dynamic"]))
+    assert model.mbs.systemData.NumberOfObjects() > 0
+
+
+@pytest.mark.parametrize("overrides, path, value", [
+    (["contacts.pairs.CF5.parameters.stiffness_N_per_m=-1"], "contacts.pairs.CF5.parameters.stiffness_N_per_m", "-1"),
+    (["contacts.realization=feature_laws", "contacts.law=impact", "contacts.laws.impact.exponent=0.5"],
+     "contacts.laws.impact.exponent", "0.5"),
+    (["contacts.pairs.CF3.friction.model=static_dynamic", "contacts.pairs.CF3.friction.parameters.mu_s=-0.1"],
+     "contacts.pairs.CF3.friction.parameters.mu_s", "-0.1"),
+])
+def test_a_law_parameter_out_of_range_is_named_at_load(overrides, path, value):
+    with pytest.raises(ConfigError) as info:
+        load_config("passenger_detailed", overrides)
+    msg = str(info.value)
+    assert re.search(CASE_FILE, msg), msg
+    assert re.search(rf"{re.escape(path)}: .*\[set in --set\] \(got {re.escape(value)}\)", msg), msg
+
+
+def _contour_without_wing_pockets(tmp_path) -> Path:
+    """h_type.yaml with the wing pocket edges untagged: CF6's kind is present (the horns) but has nothing to meet."""
+    text = (geometry_dir() / "h_type.yaml").read_text()
+    rows = re.compile(r"^(\s*- \[[^\]]*?, )(wing_pocket|wing_pocket_bottom)\]", re.M)
+    out, n = rows.subn(r"\1null]", text)
+    assert n >= 3
+    path = tmp_path / "h_type_no_pockets.yaml"
+    path.write_text(out)
+    return path
+
+
+@pytest.mark.parametrize("realization", ["feature", "general_contact", "feature_laws"])
+def test_a_pair_with_no_faces_to_meet_is_refused(tmp_path, realization):
+    contour = _contour_without_wing_pockets(tmp_path)
+    cfg = load_config("passenger_detailed", [f"geometry.contour={contour}", f"contacts.realization={realization}"])
+    with pytest.raises(GeometryError, match=rf"{re.escape(str(contour))}: contact pair CF6 has no faces to meet "
+                                            r"\(geometry\.contour\): its kind 'horn' needs outline edges tagged with "
+                                            r"its features \(horn, wing_pocket, wing_pocket_bottom\)"):
+        build_model(cfg)
+
+
+def test_validate_builds_the_model(capsys):
+    assert main(["validate", "passenger_detailed", "--set", "contacts.law=impact"]) == 2
+    err = capsys.readouterr().err
+    assert "FAIL configuration error" in err and "contacts.law: 'feature' computes" in err and "(got 'impact')" in err
+    assert main(["validate", "passenger_detailed", "--set", "contacts.feature.capture_m=1e-4"]) == 2
+    err = capsys.readouterr().err
+    assert "FAIL GeometryError" in err and "contacts.feature.capture_m = 0.0001 m" in err
+    # only the file: what needs the model is not checked
+    assert main(["validate", "--no-build", "passenger_detailed", "--set", "contacts.law=impact"]) == 0
+    assert "built" not in capsys.readouterr().out
+    assert main(["validate", "passenger_detailed"]) == 0
+    assert re.search(r"OK   passenger_detailed: .*, built \(\d+ Exudyn objects\)", capsys.readouterr().out)
