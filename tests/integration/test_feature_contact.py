@@ -170,6 +170,26 @@ def test_feature_agrees_with_general_contact_over_one_cycle(case):
     assert contact_f == pytest.approx(contact_g, rel=0.10)
 
 
+@pytest.mark.parametrize("case, overrides, expected", [
+    ("passenger_detailed", [], "analytic"),                  # feature: the items' own Jacobians
+    ("freight_detailed", ["contacts.realization=feature_laws"], "analytic"),   # its object's jacobianUserFunction
+    ("freight_detailed", ["contacts.realization=general_contact"], "numerical"),   # its items miss the friction
+    ("passenger_conventional", [], "numerical"),
+    ("passenger_detailed", ["solver.jacobian=numerical"], "numerical"),
+])
+def test_auto_jacobian_follows_the_realization(case, overrides, expected):
+    """``solver.jacobian: auto`` (shipped) takes the realization's Jacobian, and the solver settings follow it."""
+    from exudyn_coupler.model import simulation_settings
+    from exudyn_coupler.model.solve import resolved_jacobian
+
+    cfg = load_config(case, overrides)
+    chosen = [o.split("=", 1)[1] for o in overrides if o.startswith("solver.jacobian=")]
+    assert cfg.solver.jacobian == (chosen[0] if chosen else "auto")
+    assert resolved_jacobian(cfg) == expected
+    system_wide = simulation_settings(cfg).timeIntegration.newton.numericalDifferentiation.doSystemWideDifferentiation
+    assert system_wide == (expected == "numerical")
+
+
 def test_penetration_guard_follows_the_realization():
     """null: the realization's own guard (feature 0.8 x engagement depth, general_contact half the sphere
     radius); an explicit limit deeper than that geometry holds is refused, naming the key."""
