@@ -40,8 +40,8 @@ contacts:
     stiffness_per: face
   feature:
     # numerical placement of the contact points (docs/feature_contact.md); the stiffness of a pair is
-    # contacts.laws.<law>.stiffness_N_per_m per load path whatever the number of faces drawn. Varied x0.5 / x2
-    # in the study feature_numerics (docs/validation.md, "The feature realization's point placement")
+    # contacts.laws.<law>.stiffness_N_per_m per load path whatever the number of faces drawn. Depth and inset
+    # x0.5 / x2, capture 20 / 35 mm in the study feature_numerics (docs/validation.md, "The feature realization's point placement")
     end_inset_m: 2.0e-3        # inside the overlap ends: above the 0.75 mm lateral knuckle play
     capture_m: 0.03            # above the 15 mm freight free play, below the 40 mm cavity wall spacing
     engagement_depth_m: 5.0e-3 # sphere radius: the penetration guard is 0.8 of it (4 mm)

@@ -8,7 +8,7 @@
 #   capture_m (30 mm): the largest initial gap of two faces that get points; above the 15 mm freight free
 #     play, below the 40 mm spacing of the knuckle cavity walls
 # The nominal runs are those of convergence_5hz (repeated so that the table holds the comparison).
-# Cost: 14 runs of 1 s simulated, about 2-3 minutes on 2 idle cores.
+# Cost: 14 runs of 1 s simulated, 97 s on 2 idle cores (2026-12-15).
 name: feature_numerics
 description: detailed models at 5 Hz, five cycles; the feature realization's point placement and engagement depth
 base: passenger_detailed

@@ -92,7 +92,7 @@ class GeneralContactSettings(_Strict):
     sphere_radius_m: float = Field(gt=0, le=0.05, description="radius of the contact spheres [m]")
     sphere_spacing_m: float = Field(gt=0, le=0.1, description="largest distance between neighbouring spheres of a "
                                     "face [m]")
-    end_margin_m: float = Field(default=0.0, ge=0, le=0.05,
+    end_margin_m: float = Field(default=1.0e-3, ge=0, le=0.05,
                                 description="distance of the outermost sphere surface from a face end [m]")
     slab_half_height_m: float = Field(gt=0, le=1.0, description="half height of the extruded contact faces [m]")
     search_tree_cells: tuple[int, int, int] = Field(default=(8, 8, 1), description="GeneralContact search tree "
@@ -183,7 +183,8 @@ class Contacts(_Strict):
     penetration_check_period_s: float = Field(default=1e-3, gt=0, description="how often penetration is checked [s]")
     general_contact: GeneralContactSettings | None = Field(
         default=None, description="settings of the general_contact realization")
-    feature: FeatureContactSettings | None = Field(default=None, description="settings of the feature realization")
+    feature: FeatureContactSettings | None = Field(default_factory=FeatureContactSettings,
+                                                   description="settings of the feature realization")
 
     def normal_law(self, pair: str) -> tuple[str, dict]:
         """(law name, parameters) of ``pair``: the pair's choice over the common one."""
@@ -323,8 +324,9 @@ class Solver(_Strict):
                                           "stiffness = translational stiffness x arm^2 (arm: about the coupler head "
                                           "half width) [m]")
     spectral_radius: float = Field(default=0.9, ge=0, le=1, description="generalized-alpha numerical damping")
-    newton_relative_tolerance: float = Field(default=1e-8, gt=0, lt=1, description="implicit: Newton relative "
-                                             "tolerance [-]")
+    newton_relative_tolerance: float = Field(default=1e-6, gt=0, lt=1, description="implicit: Newton relative "
+                                             "tolerance [-] (Exudyn's default is 1e-8; docs/validation.md, "
+                                             "\"The Newton tolerance\")")
     newton_absolute_tolerance: float = Field(default=1e-10, gt=0, description="implicit: Newton absolute tolerance")
     modified_newton: bool = Field(default=True, description="implicit: reuse the Jacobian while Newton converges")
     jacobian: Literal["auto", "analytic", "numerical"] = Field(
@@ -336,7 +338,7 @@ class Solver(_Strict):
     absolute_tolerance: float = Field(default=1e-8, gt=0, description="ode23/dopri5 step control")
     min_step_s: float = Field(default=1e-9, gt=0, description="smallest step of step-size control [s]")
     user_functions: Literal["python", "symbolic"] = Field(
-        default="python", description="draft gear and excitation user functions in Python or as Exudyn symbolic "
+        default="symbolic", description="draft gear and excitation user functions in Python or as Exudyn symbolic "
                                       "(compiled) expressions")
     threads: int = Field(default=1, ge=1, le=64, description="Exudyn solver threads (1: the models are small)")
 

@@ -173,7 +173,11 @@ def pair_elements(pair: str, mated: MatedPair, settings) -> list[ContactElement]
     """
     meshes = contact_meshes(mated, sphere_radius_m=0.0, sphere_spacing_m=1.0e3, end_margin_m=0.0, pairs=[pair])
     if pair not in meshes:
-        raise missing_faces_error(pair, mated)
+        kind = CONTACT_PAIRS[pair].kind
+        if any(f.pair == kind for f in mated.contours.features.values()):
+            raise missing_faces_error(pair, mated)
+        raise GeometryError(f"{mated.contours.source}: contact pair {pair} has no faces in this contour set "
+                            f"(no feature of kind '{kind}'; geometry.contour)")
     elements = []
     for spheres, faces in meshes[pair].groups:
         for face_pair in _elements_of_group(spheres, faces, mated, settings):

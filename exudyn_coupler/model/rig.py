@@ -16,7 +16,7 @@ from typing import Any, Callable
 from .. import contactlaws, draftgear, geometry
 from ..config import CaseConfig, excitation_law
 from ..config.provenance import _with_source
-from ..errors import ConfigError, Problem
+from ..errors import ConfigError, GeometryError, Problem
 from ..topology import CONTACT_PAIRS, FREE_HOUSING_JOINT, SIDES, UNIT_GEAR, body
 from .component import Assembly
 from .contact import REALIZATIONS, create_realization
@@ -144,9 +144,13 @@ def contact_realizations(cfg: CaseConfig, mated, prefix: str = "") -> list:
                                   chosen)
                 raise ConfigError(f"contact realization '{c.realization}' cannot compute the {kind} '{chosen}'",
                                   cfg.source_file, [_with_source(problem, cfg._provenance, cfg.source_file)])
-        out.append(create_realization(c.realization, CONTACT_PAIRS[p], mated, contactlaws.create_normal_law(name, params),
-                                      contactlaws.create_friction_law(fr.model, fr.parameters), settings,
-                                      prefix=prefix))
+        try:
+            out.append(create_realization(c.realization, CONTACT_PAIRS[p], mated,
+                                          contactlaws.create_normal_law(name, params),
+                                          contactlaws.create_friction_law(fr.model, fr.parameters), settings,
+                                          prefix=prefix))
+        except GeometryError as exc:        # the contour file is named; say which case uses it
+            raise GeometryError(f"case {cfg.source_file}: {exc}") from exc
     return out
 
 

@@ -19,6 +19,7 @@ from exudyn_coupler.errors import ConfigError, GeometryError
 from exudyn_coupler.model import build_model
 
 CASE_FILE = re.escape(str(Path("configs") / "passenger_detailed.yaml"))
+CASE_FILE_ANY = r"\S*" + CASE_FILE
 
 
 def _refused(overrides) -> str:
@@ -45,6 +46,32 @@ def test_a_law_the_realization_cannot_compute_is_named(overrides, path, value, r
     assert f"contact realization '{realization}' cannot compute" in msg
     assert re.search(rf"{re.escape(path)}: '{realization}' computes {computes}; choose one of them, or: "
                      rf"contacts\.realization 'feature_laws' computes it \[set in --set\] \(got '{value}'\)", msg), msg
+
+
+def test_a_refused_law_set_in_a_file_names_that_file(tmp_path):
+    """Set in the case file: the message names that file and adds no note; set in a file it extends: the note."""
+    case = tmp_path / "my_case.yaml"
+    case.write_text("extends: passenger_detailed.yaml\ncontacts:\n  law: impact\n")
+    with pytest.raises(ConfigError) as info:
+        build_model(load_config(str(case)))
+    msg = str(info.value)
+    assert msg.startswith(f"{case}: contact realization 'feature' cannot compute the normal contact law 'impact'"), msg
+    assert re.search(r"contacts\.law: 'feature' computes \['linear', 'restitution'\]; .* \(got 'impact'\)$", msg), msg
+    assert "[set in" not in msg
+    # the friction law comes from configs/base/common.yaml; the realization is switched in this file
+    case.write_text("extends: passenger_detailed.yaml\ncontacts:\n  realization: general_contact\n"
+                    "  friction:\n    model: coulomb\n")
+    build_model(load_config(str(case)))
+    with pytest.raises(ConfigError, match=r"contacts\.friction\.model: 'general_contact' computes \['coulomb'\]; .*"
+                                          r"\[set in --set\] \(got 'static_dynamic'\)"):
+        build_model(load_config(str(case), ["contacts.friction.model=static_dynamic"]))
+    base = tmp_path / "base_with_law.yaml"
+    base.write_text("extends: passenger_detailed.yaml\ncontacts:\n  law: restitution\n"
+                    "  laws:\n    restitution: {restitution_coefficient: 0.8}\n")
+    case.write_text("extends: base_with_law.yaml\ncontacts:\n  realization: general_contact\n")
+    with pytest.raises(ConfigError, match=rf"contacts\.law: 'general_contact' computes \['linear'\]; .*"
+                                          rf"\[set in {re.escape(str(base))}\] \(got 'restitution'\)"):
+        build_model(load_config(str(case)))
 
 
 def test_the_paper_law_is_accepted_where_it_can_be_computed():
@@ -83,7 +110,8 @@ def _contour_without_wing_pockets(tmp_path) -> Path:
 def test_a_pair_with_no_faces_to_meet_is_refused(tmp_path, realization):
     contour = _contour_without_wing_pockets(tmp_path)
     cfg = load_config("passenger_detailed", [f"geometry.contour={contour}", f"contacts.realization={realization}"])
-    with pytest.raises(GeometryError, match=rf"{re.escape(str(contour))}: contact pair CF6 has no faces to meet "
+    with pytest.raises(GeometryError, match=rf"^case {CASE_FILE_ANY}: {re.escape(str(contour))}: contact pair CF6 "
+                                            r"has no faces to meet "
                                             r"\(geometry\.contour\): its kind 'horn' needs outline edges tagged with "
                                             r"its features \(horn, wing_pocket, wing_pocket_bottom\)"):
         build_model(cfg)
@@ -95,7 +123,8 @@ def test_validate_builds_the_model(capsys):
     assert "FAIL configuration error" in err and "contacts.law: 'feature' computes" in err and "(got 'impact')" in err
     assert main(["validate", "passenger_detailed", "--set", "contacts.feature.capture_m=1e-4"]) == 2
     err = capsys.readouterr().err
-    assert "FAIL GeometryError" in err and "contacts.feature.capture_m = 0.0001 m" in err
+    assert "FAIL GeometryError: case " in err and "passenger_detailed.yaml: " in err and "h_type.yaml: " in err
+    assert "contacts.feature.capture_m = 0.0001 m" in err
     # only the file: what needs the model is not checked
     assert main(["validate", "--no-build", "passenger_detailed", "--set", "contacts.law=impact"]) == 0
     assert "built" not in capsys.readouterr().out
