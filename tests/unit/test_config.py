@@ -414,3 +414,42 @@ def test_schema_helper_finds_undescribed_properties():
 def test_schema_describes_every_property():
     missing = _undescribed(json_schema())
     assert not missing, f"{len(missing)} properties without description: {missing}"
+
+
+def _schema_default_mismatches(model, data: dict, path: str = "") -> list:
+    """(key path, schema default, shipped value) where a field with a schema default differs from ``data``."""
+    from pydantic import BaseModel
+    from pydantic_core import PydanticUndefined
+
+    out = []
+    for key, value in data.items():
+        field = model.model_fields[key]
+        sub = [t for t in getattr(field.annotation, "__args__", (field.annotation,))
+               if isinstance(t, type) and issubclass(t, BaseModel)]
+        if isinstance(value, dict) and sub:
+            out += _schema_default_mismatches(sub[0], value, f"{path}{key}.")
+            continue
+        if field.default is PydanticUndefined and field.default_factory is None:
+            continue                                  # required: no default to disagree
+        default = field.default if field.default is not PydanticUndefined else field.default_factory()
+        if isinstance(default, BaseModel):
+            default = default.model_dump()
+        if isinstance(value, list):
+            value, default = tuple(value), tuple(default) if isinstance(default, (list, tuple)) else default
+        if default != value:
+            out.append((path + key, default, value))
+    return out
+
+
+def test_schema_defaults_are_the_shipped_ones():
+    """A key left out of a case file means what configs/base/common.yaml ships (`exudyn-coupler schema` shows
+    the defaults to editors); the law parameter sets there are the laws' own defaults."""
+    from exudyn_coupler import contactlaws
+
+    common = yaml.safe_load((configs_dir() / "base" / "common.yaml").read_text())
+    laws = common["contacts"].pop("laws")
+    friction = common["contacts"].pop("friction")
+    assert _schema_default_mismatches(CaseConfig, common) == []
+    for name, params in laws.items():
+        assert contactlaws.create_normal_law(name, {}).p == params, name
+    assert contactlaws.create_friction_law(friction["model"], {}).p == friction["parameters"]
