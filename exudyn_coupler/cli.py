@@ -48,30 +48,100 @@ def _add_set(p: argparse.ArgumentParser) -> None:
 
 # ---------------------------------------------------------------------------------------------
 def _validate_args(p):
-    p.add_argument("configs", nargs="+", help="config files or shipped case names")
+    p.add_argument("configs", nargs="+", help="case, study or train files, or names of shipped ones")
     p.add_argument("--no-build", action="store_true",
-                   help="check the file only; by default the model is also built (no solving), which checks what "
+                   help="check the files only; by default every model is also built (no solving), which checks what "
                         "needs the geometry and the Exudyn layer: contact laws against the realization, contact faces")
     _add_set(p)
 
 
-@command("validate", "check configuration files (schema, physical checks, draft gear parameters) and build their "
-                     "models", args=_validate_args)
-def _validate(args) -> int:
+def _config_kind(name: str) -> str:
+    """'study', 'train' or 'case': a file's kind from its top-level keys, a shipped name by where it is shipped."""
+    from .batch.kinds import document_kind
+    from .batch.spec import STUDY_KEYS, studies_dir
+    from .config import read_yaml, shipped_configs
+    from .train.schema import shipped_trains
+
+    path = Path(name)
+    if path.is_file():
+        try:
+            doc = read_yaml(path)
+        except ConfigError:
+            return "case"                     # the case loader reports the broken file
+        # a study has only study keys, among them one that no case or train file has (base, grid, zip, cases)
+        if isinstance(doc, dict) and set(doc) <= set(STUDY_KEYS) and {"base", "grid", "zip", "cases"} & set(doc):
+            return "study"
+        return document_kind(path) or "case"
+    studies = sorted(x.stem for x in studies_dir().glob("*.yaml"))
+    shipped = {"cases": shipped_configs(), "studies": studies, "trains": shipped_trains()}
+    for kind, names in zip(("case", "study", "train"), shipped.values()):
+        if name in names:
+            return kind
+    import difflib
+
+    close = difflib.get_close_matches(name, [n for names in shipped.values() for n in names], n=3, cutoff=0.4)
+    raise ConfigError(f"'{name}' is neither a file nor a shipped case, study or train; "
+                      + (f"closest: {close}" if close else
+                         "; ".join(f"shipped {k}: {v}" for k, v in shipped.items())))
+
+
+def _validate_one(name: str, overrides, build: bool) -> str:
+    """Check one file (and build its models); the OK line's text, or an ExudynCouplerError."""
+    kind = _config_kind(name)
+    if kind == "study":
+        from .batch import load_study_file
+
+        study = load_study_file(name, overrides)
+        cases = study.expand()
+        if build:
+            from .model import build_model
+            from .model.train import build_train
+
+            failures = []
+            for c in cases:
+                try:
+                    (build_model if study.kind == "case" else build_train)(c.config)
+                except ExudynCouplerError as exc:
+                    # the study sets its cases' values as overrides: say so instead of "--set" (as expand does)
+                    text = str(exc).replace(" [set in --set]", " [set in the study]").replace("\n", "\n    ")
+                    kind = "" if isinstance(exc, ConfigError) else f"{type(exc).__name__}: "
+                    failures.append(f"case '{c.label}': {kind}{text}")
+            if failures:
+                raise ConfigError(f"{len(failures)} of {len(cases)} case(s) do not build:\n  " + "\n  ".join(failures),
+                                  study.source)
+        return (f"study '{study.name}', {len(cases)} case(s) on {study.kind} files"
+                + (", every model built" if build else ""))
+    if kind == "train":
+        from .train.loading import load_train
+
+        cfg = load_train(name, overrides)
+        built = ""
+        if build:
+            from .model.train import build_train
+
+            train = build_train(cfg)
+            built = f", built ({train.system.mbs.systemData.NumberOfObjects()} Exudyn objects)"
+        return f"train '{cfg.name}', sha256 {cfg.sha256()[:12]}{built}"
     from .config import load_config
 
+    cfg = load_config(name, overrides)
+    built = ""
+    if build:
+        from .model import build_model
+
+        model = build_model(cfg)
+        built = f", built ({model.mbs.systemData.NumberOfObjects()} Exudyn objects)"
+    return (f"case '{cfg.case}', {cfg.coupling} {cfg.model}, {cfg.excitation.frequency_hz:g} Hz, "
+            f"sha256 {cfg.sha256()[:12]}{built}")
+
+
+@command("validate", "check case, study and train files (schema, physical checks, laws and their parameters) and "
+                     "build their models", args=_validate_args)
+def _validate(args) -> int:
     bad = 0
     for name in args.configs:
         try:
-            cfg = load_config(name, args.overrides)
-            built = ""
-            if not args.no_build:
-                from .model import build_model
-
-                model = build_model(cfg)
-                built = f", built ({model.mbs.systemData.NumberOfObjects()} Exudyn objects)"
-            print(f"OK   {name}: case '{cfg.case}', {cfg.coupling} {cfg.model}, "
-                  f"{cfg.excitation.frequency_hz:g} Hz, sha256 {cfg.sha256()[:12]}{built}")
+            print(f"OK   {name}: {_validate_one(name, args.overrides, not args.no_build)}")
         except ExudynCouplerError as exc:
             bad += 1
             kind = "configuration error" if isinstance(exc, ConfigError) else type(exc).__name__

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 
@@ -16,6 +17,27 @@ def test_validate_ok_and_failure(capsys):
     assert "OK   passenger_detailed" in capsys.readouterr().out
     assert main(["validate", "passenger_detailed", "--set", "bodies.knuckle.mass_kg=-1"]) == 2
     assert "bodies.knuckle.mass_kg" in capsys.readouterr().err
+
+
+def test_validate_studies_and_trains(capsys, tmp_path):
+    """validate takes study and train files (and shipped names) too, and builds every model they make."""
+    assert main(["validate", "feature_numerics", "uniform_pull", "train_detailed_position"]) == 0
+    out = capsys.readouterr().out
+    assert "OK   feature_numerics: study 'feature_numerics', 14 case(s) on case files, every model built" in out
+    assert re.search(r"OK   uniform_pull: train 'uniform_pull', sha256 \w{12}, built \(\d+ Exudyn objects\)", out)
+    assert "OK   train_detailed_position: study 'train_detailed_position', 4 case(s) on train files" in out
+    study = tmp_path / "bad.yaml"
+    study.write_text("name: bad\nbase: passenger_detailed\ncases:\n  - {name: a, contacts.law: impact}\n"
+                     "  - {name: b, excitation.cycles: 0.01}\n  - {name: c, contacts.feature.capture_m: 1.0e-4}\n")
+    assert main(["validate", str(study)]) == 2
+    err = capsys.readouterr().err
+    assert f"FAIL configuration error: {study}: 2 of 3 case(s) do not build:" in err
+    assert "case 'a, law=impact': " in err and "[set in the study] (got 'impact')" in err and "--set" not in err
+    assert "case 'c, capture_m=0.0001': GeometryError: " in err
+    assert main(["validate", "--no-build", str(study)]) == 0
+    assert "3 case(s) on case files\n" in capsys.readouterr().out
+    assert main(["validate", "feature_numeric"]) == 2
+    assert "neither a file nor a shipped case, study or train; closest: ['feature_numerics'" in capsys.readouterr().err
 
 
 def test_schema_is_json(tmp_path):
