@@ -110,10 +110,11 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=1)
     a = ap.parse_args(argv)
     variants = a.variant or ["contacts.realization=feature solver.jacobian=analytic"]
+    disc = _parse_disc(a.disc)
+    newton = _parse_settings(a.newton, exu.SimulationSettings().timeIntegration.newton)
     for _ in range(a.repeat):
         for v in variants:
-            newton = _parse_settings(a.newton, exu.SimulationSettings().timeIntegration.newton)
-            print(json.dumps(measure(a.case, shlex.split(v), a.horizon, _parse_disc(a.disc), newton=newton)), flush=True)
+            print(json.dumps(measure(a.case, shlex.split(v), a.horizon, disc, newton=newton)), flush=True)
 
 
 if __name__ == "__main__":

@@ -58,7 +58,7 @@ def _validate_args(p):
 def _config_kind(name: str) -> str:
     """'study', 'train' or 'case': a file's kind from its top-level keys, a shipped name by where it is shipped."""
     from .batch.kinds import document_kind
-    from .batch.spec import STUDY_KEYS, studies_dir
+    from .batch.spec import STUDY_KEYS, shipped_studies
     from .config import read_yaml, shipped_configs
     from .train.schema import shipped_trains
 
@@ -72,8 +72,7 @@ def _config_kind(name: str) -> str:
         if isinstance(doc, dict) and set(doc) <= set(STUDY_KEYS) and {"base", "grid", "zip", "cases"} & set(doc):
             return "study"
         return document_kind(path) or "case"
-    studies = sorted(x.stem for x in studies_dir().glob("*.yaml"))
-    shipped = {"cases": shipped_configs(), "studies": studies, "trains": shipped_trains()}
+    shipped = {"cases": shipped_configs(), "studies": shipped_studies(), "trains": shipped_trains()}
     for kind, names in zip(("case", "study", "train"), shipped.values()):
         if name in names:
             return kind
@@ -85,6 +84,17 @@ def _config_kind(name: str) -> str:
                          "; ".join(f"shipped {k}: {v}" for k, v in shipped.items())))
 
 
+def _build(kind: str, cfg) -> int:
+    """Build the model of a case or train config without solving; its number of Exudyn objects."""
+    if kind == "train":
+        from .model.train import build_train
+
+        return build_train(cfg).system.mbs.systemData.NumberOfObjects()
+    from .model import build_model
+
+    return build_model(cfg).mbs.systemData.NumberOfObjects()
+
+
 def _validate_one(name: str, overrides, build: bool) -> str:
     """Check one file (and build its models); the OK line's text, or an ExudynCouplerError."""
     kind = _config_kind(name)
@@ -93,46 +103,32 @@ def _validate_one(name: str, overrides, build: bool) -> str:
 
         study = load_study_file(name, overrides)
         cases = study.expand()
-        if build:
-            from .model import build_model
-            from .model.train import build_train
-
-            failures = []
-            for c in cases:
-                try:
-                    (build_model if study.kind == "case" else build_train)(c.config)
-                except ExudynCouplerError as exc:
-                    # the study sets its cases' values as overrides: say so instead of "--set" (as expand does)
-                    text = str(exc).replace(" [set in --set]", " [set in the study]").replace("\n", "\n    ")
-                    kind = "" if isinstance(exc, ConfigError) else f"{type(exc).__name__}: "
-                    failures.append(f"case '{c.label}': {kind}{text}")
-            if failures:
-                raise ConfigError(f"{len(failures)} of {len(cases)} case(s) do not build:\n  " + "\n  ".join(failures),
-                                  study.source)
+        failures = []
+        for c in cases if build else ():
+            try:
+                _build(study.kind, c.config)
+            except ExudynCouplerError as exc:
+                # the study sets its cases' values as overrides: say so instead of "--set" (as expand does)
+                text = str(exc).replace(" [set in --set]", " [set in the study]").replace("\n", "\n    ")
+                error = "" if isinstance(exc, ConfigError) else f"{type(exc).__name__}: "
+                failures.append(f"case '{c.label}': {error}{text}")
+        if failures:
+            raise ConfigError(f"{len(failures)} of {len(cases)} case(s) do not build:\n  " + "\n  ".join(failures),
+                              study.source)
         return (f"study '{study.name}', {len(cases)} case(s) on {study.kind} files"
                 + (", every model built" if build else ""))
     if kind == "train":
         from .train.loading import load_train
 
         cfg = load_train(name, overrides)
-        built = ""
-        if build:
-            from .model.train import build_train
+        head = f"train '{cfg.name}'"
+    else:
+        from .config import load_config
 
-            train = build_train(cfg)
-            built = f", built ({train.system.mbs.systemData.NumberOfObjects()} Exudyn objects)"
-        return f"train '{cfg.name}', sha256 {cfg.sha256()[:12]}{built}"
-    from .config import load_config
-
-    cfg = load_config(name, overrides)
-    built = ""
-    if build:
-        from .model import build_model
-
-        model = build_model(cfg)
-        built = f", built ({model.mbs.systemData.NumberOfObjects()} Exudyn objects)"
-    return (f"case '{cfg.case}', {cfg.coupling} {cfg.model}, {cfg.excitation.frequency_hz:g} Hz, "
-            f"sha256 {cfg.sha256()[:12]}{built}")
+        cfg = load_config(name, overrides)
+        head = f"case '{cfg.case}', {cfg.coupling} {cfg.model}, {cfg.excitation.frequency_hz:g} Hz"
+    built = f", built ({_build(kind, cfg)} Exudyn objects)" if build else ""
+    return f"{head}, sha256 {cfg.sha256()[:12]}{built}"
 
 
 @command("validate", "check case, study and train files (schema, physical checks, laws and their parameters) and "

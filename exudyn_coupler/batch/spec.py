@@ -88,6 +88,12 @@ def studies_dir() -> Path:
     return configs_dir() / "studies"
 
 
+def shipped_studies() -> list[str]:
+    """Names of the shipped study files (``configs/studies``)."""
+    d = studies_dir()
+    return sorted(x.stem for x in d.glob("*.yaml")) if d.is_dir() else []
+
+
 def _resolve_study_path(name_or_path: str | Path) -> Path:
     p = Path(name_or_path)
     if p.is_file():
@@ -95,7 +101,7 @@ def _resolve_study_path(name_or_path: str | Path) -> Path:
     for cand in (studies_dir() / p, studies_dir() / f"{p}.yaml"):
         if cand.is_file():
             return cand.resolve()
-    names = sorted(x.stem for x in studies_dir().glob("*.yaml")) if studies_dir().is_dir() else []
+    names = shipped_studies()
     close = difflib.get_close_matches(str(name_or_path), names, n=3, cutoff=0.4)
     hint = f"; closest shipped studies: {close}" if close else f"; shipped studies: {names}"
     raise StudyError(f"study '{name_or_path}' is neither a file nor a shipped study{hint}")
