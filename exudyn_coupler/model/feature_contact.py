@@ -45,7 +45,7 @@ import exudyn as exu
 from exudyn.itemInterface import NodeGenericData, ObjectContactSphereTriangle
 
 from ..errors import GeometryError
-from ..geometry import MatedPair
+from ..geometry import MatedPair, pairs_present
 from ..topology import CONTACT_PAIRS
 from .contact import ContactRealization, register
 from .gc_mesh import contact_meshes, missing_faces_error
@@ -173,11 +173,7 @@ def pair_elements(pair: str, mated: MatedPair, settings) -> list[ContactElement]
     """
     meshes = contact_meshes(mated, sphere_radius_m=0.0, sphere_spacing_m=1.0e3, end_margin_m=0.0, pairs=[pair])
     if pair not in meshes:
-        kind = CONTACT_PAIRS[pair].kind
-        if any(f.pair == kind for f in mated.contours.features.values()):
-            raise missing_faces_error(pair, mated)
-        raise GeometryError(f"{mated.contours.source}: contact pair {pair} has no faces in this contour set "
-                            f"(no feature of kind '{kind}'; geometry.contour)")
+        raise missing_faces_error(pair, mated)
     elements = []
     for spheres, faces in meshes[pair].groups:
         for face_pair in _elements_of_group(spheres, faces, mated, settings):
@@ -408,8 +404,7 @@ class FeaturePair(ContactRealization):
         disc.useRecommendedStepSize = settings.recommended_step
 
     def present(self) -> bool:
-        kind = self.pair.kind
-        return any(f.pair == kind for f in self.mated.contours.features.values())
+        return self.pair.name in pairs_present(self.mated.contours)
 
     # -- Exudyn ---------------------------------------------------------------------------------
     def add(self, system: System) -> None:

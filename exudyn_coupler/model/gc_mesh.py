@@ -88,15 +88,18 @@ def _edges_of(body: BodyShape, contours: ContourSet, kind: str, spheres: bool):
 
 
 def missing_faces_error(pair: str, mated: MatedPair) -> GeometryError:
-    """The error for a pair whose feature kind occurs in the contours but which has no faces to meet.
+    """The error for a pair that :func:`contact_meshes` left out: no feature of its kind in the contours, or
+    features of its kind but no faces to meet.
 
-    :func:`contact_meshes` leaves such a pair out; a realization that would then build no contact for it
-    raises this instead (a contact silently missing would be wrong physics).
+    A realization asked to build such a pair raises this (a contact silently missing would be wrong physics).
     """
     spec = CONTACT_PAIRS[pair]
     cs = mated.contours
-    sides = " or ".join(f"{a} (spheres side) against {b}" for a, b in spec.combos)
     tagged = sorted(n for n, f in cs.features.items() if f.pair == spec.kind)
+    if not tagged:
+        return GeometryError(f"{cs.source}: contact pair {pair} has no faces in this contour set (no feature of kind "
+                             f"'{spec.kind}'; geometry.contour)")
+    sides = " or ".join(f"{a} (spheres side) against {b}" for a, b in spec.combos)
     return GeometryError(f"{cs.source}: contact pair {pair} has no faces to meet (geometry.contour): its kind "
                          f"'{spec.kind}' needs outline edges tagged with its features ({', '.join(tagged)}) on "
                          f"{sides}, on both bodies")

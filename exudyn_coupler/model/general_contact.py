@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry import pairs_present
 from .contact import ContactRealization, register
 from .gc_mesh import FaceSet, contact_meshes, missing_faces_error, pair_penetration
 from .system import System
@@ -43,7 +44,7 @@ class GeneralContactPair(ContactRealization):
         meshes = contact_meshes(self.mated, s.sphere_radius_m, s.sphere_spacing_m, s.end_margin_m,
                                 pairs=[self.pair.name])
         self.mesh = meshes.get(self.pair.name)
-        if self.mesh is None and any(f.pair == self.pair.kind for f in self.mated.contours.features.values()):
+        if self.mesh is None and self.pair.name in pairs_present(self.mated.contours):
             raise missing_faces_error(self.pair.name, self.mated)
         self.gc = None
         self._ltg: dict = {}
