@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SolverEntry", "SOLVERS", "EXPLICIT_METHODS", "IMPLICIT_METHODS"]
+__all__ = ["SolverEntry", "SOLVERS", "EXPLICIT_METHODS", "IMPLICIT_METHODS", "MODIFIED_NEWTON_ITERATIONS"]
 
 
 @dataclass(frozen=True)
@@ -36,3 +36,10 @@ SOLVERS = {
 
 EXPLICIT_METHODS = tuple(m for m, e in SOLVERS.items() if e.family == "explicit")
 IMPLICIT_METHODS = tuple(m for m, e in SOLVERS.items() if e.family == "implicit")
+
+#: modified Newton: iterations on one Jacobian before Exudyn updates it (Exudyn's ``maxModifiedNewtonIterations``;
+#: its own default, shipped).  Fewer cost less per step where the Jacobians are cheap (compiled contacts: 2 gives
+#: 3.2 instead of 4.75 Newton iterations per freight 5 Hz step, 10-15 % less time) and move the contact peaks
+#: within their spread, as any perturbation does; the study ``newton_iterations`` says what else they change
+#: (docs/validation.md, "Modified Newton's iterations").
+MODIFIED_NEWTON_ITERATIONS = 8

@@ -69,8 +69,8 @@ def case_solver_plan(cfg: CaseConfig) -> SolverPlan:
     sol = cfg.solver
     return SolverPlan(sol.method, sol.step_s, cfg.end_time_s(), sol.output_sample_s, sol.spectral_radius,
                       sol.newton_relative_tolerance, sol.newton_absolute_tolerance, sol.modified_newton,
-                      case_jacobian(cfg) == "numerical", sol.min_step_s, sol.relative_tolerance,
-                      sol.absolute_tolerance, sol.threads, realization_tuning(cfg))
+                      sol.modified_newton_iterations, case_jacobian(cfg) == "numerical", sol.min_step_s,
+                      sol.relative_tolerance, sol.absolute_tolerance, sol.threads, realization_tuning(cfg))
 
 
 def _masses(cfg: CaseConfig, mated, scale: float) -> tuple[dict, dict]:

@@ -12,7 +12,7 @@ from typing import Callable
 
 import exudyn as exu
 
-from ..config.solvers import SOLVERS, SolverEntry
+from ..config.solvers import MODIFIED_NEWTON_ITERATIONS, SOLVERS, SolverEntry
 
 __all__ = ["SolverPlan", "simulation_settings", "solver_type"]
 
@@ -33,6 +33,8 @@ class SolverPlan:
         Newton's tolerances (implicit).
     modified_newton : bool
         Keep the Jacobian while Newton converges (implicit).
+    modified_newton_iterations : int
+        Modified Newton's iterations on one Jacobian before it is updated (implicit).
     numerical_jacobian : bool
         Differentiate the whole system numerically (implicit).
     min_step_s : float
@@ -54,6 +56,7 @@ class SolverPlan:
     newton_relative_tolerance: float
     newton_absolute_tolerance: float = 1.0e-10
     modified_newton: bool = True
+    modified_newton_iterations: int = MODIFIED_NEWTON_ITERATIONS
     numerical_jacobian: bool = False
     min_step_s: float = 1.0e-9
     relative_tolerance: float = 1.0e-6
@@ -95,6 +98,7 @@ def simulation_settings(plan: SolverPlan) -> exu.SimulationSettings:
         ti.newton.relativeTolerance = plan.newton_relative_tolerance
         ti.newton.absoluteTolerance = plan.newton_absolute_tolerance
         ti.newton.useModifiedNewton = plan.modified_newton
+        ti.newton.maxModifiedNewtonIterations = plan.modified_newton_iterations
         ti.newton.numericalDifferentiation.doSystemWideDifferentiation = plan.numerical_jacobian
         ti.adaptiveStep = True      # reduce the step where Newton fails (impacts), grow back afterwards
         ti.minimumStepSize = plan.min_step_s

@@ -88,6 +88,7 @@ class BuiltTrain(BuiltRun):
         cases = [c for cp in self.plan.detailed for c in (cp.law.front_case, cp.law.rear_case)]
         return SolverPlan(sol.method, step, sol.end_time_s, sol.output_sample_s, sol.spectral_radius,
                           sol.newton_relative_tolerance, modified_newton=sol.modified_newton,
+                          modified_newton_iterations=sol.modified_newton_iterations,
                           numerical_jacobian=any(case_jacobian(c) == "numerical" for c in cases),
                           min_step_s=step * 1e-4)
 
