@@ -87,11 +87,11 @@ class Document(Strict):
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "<dict>", base_dir: Path | str | None = None,
-                  overrides: Overrides = None, overrides_from: str = "--set"):
+                  overrides: Overrides = None, overrides_from: str | Mapping[str, str] = "--set"):
         """Validate a document given as a mapping (``extends`` resolved relative to ``base_dir``).
 
         ``overrides_from`` names what set the overrides in messages (``--set``; a study; a train's
-        ``case_overrides``).
+        ``case_overrides``), or that by override key.
 
         Raises
         ------
@@ -130,7 +130,7 @@ class Document(Strict):
             raise ConfigError(f"{len(problems)} problem(s) in {cls.label}", source, problems)
         return doc
 
-    def with_overrides(self, overrides: Overrides, overrides_from: str = "--set"):
+    def with_overrides(self, overrides: Overrides, overrides_from: str | Mapping[str, str] = "--set"):
         """This document with more overrides applied on top (validated again; the record of which file set
         each value is kept). No overrides: the document itself."""
         if not overrides:
@@ -148,7 +148,8 @@ class Document(Strict):
         return cls.from_dict(parse_yaml(text, source), source, base_dir, overrides)
 
     @classmethod
-    def load(cls, name_or_path: str | Path, overrides: Overrides = None, overrides_from: str = "--set"):
+    def load(cls, name_or_path: str | Path, overrides: Overrides = None,
+             overrides_from: str | Mapping[str, str] = "--set"):
         """Read, compose and validate a file, or the shipped file of that name (:func:`~.paths.resolve`)."""
         path = resolve(cls.kind, name_or_path)
         return cls.from_dict(read_yaml(path), str(path), path.parent, overrides, overrides_from)

@@ -111,24 +111,25 @@ def key_parts(key: str) -> list[str]:
 
 
 def apply_overrides(data: dict, overrides: Sequence[str] | Mapping[str, Any] | None, prov: dict,
-                    source: str = "--set") -> dict:
+                    source: str | Mapping[str, str] = "--set") -> dict:
     """Set dotted key paths in a copy of ``data``; creates intermediate mappings as needed.
 
     A part that is a number indexes a list (``consist.1.count``: the count of the second consist entry).
-    ``source`` is what set the values (``--set``, a study, a train's ``case_overrides``): the provenance
-    names it, so an error points at it.
+    ``source`` is what set the values (``--set``, a study, a train's ``case_overrides``), or that by key
+    (keys it lacks: ``--set``): the provenance names it, so an error points at it.
     """
     if not overrides:
         return data
     items = overrides.items() if isinstance(overrides, Mapping) else [parse_set_option(o) for o in overrides]
     data = copy.deepcopy(data)
     for key, value in items:
+        src = source.get(key, "--set") if isinstance(source, Mapping) else source
         parts = key_parts(key)
         node: Any = data
         for i, part in enumerate(parts[:-1]):
-            node = _descend(node, part, parts[:i + 1], key, source)
-        _assign(node, parts, value, key, source)
-        record_source(prov, value, ".".join(parts), source)
+            node = _descend(node, part, parts[:i + 1], key, src)
+        _assign(node, parts, value, key, src)
+        record_source(prov, value, ".".join(parts), src)
     return data
 
 

@@ -23,6 +23,7 @@ give an admissible initial placement (:func:`exudyn_coupler.geometry.mated.place
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Mapping
 from pathlib import Path
 
 from ..geometry import contours as geometry
@@ -98,6 +99,17 @@ def _gear_overrides(cfg, ct) -> dict:
     return out
 
 
+def _set_by(cfg, ct_name: str, overrides: Mapping[str, Any]) -> dict[str, str]:
+    """Per override key of a detailed coupling's case, what set it: its ``case_overrides`` entry, or its gear,
+    in the train file that set that entry (a train file extending another one may add to its overrides)."""
+    ct, out = cfg.coupling_types[ct_name], {}
+    for key in overrides:
+        where = f"coupling_types.{ct_name}." + ("case_overrides" if key in ct.case_overrides else "gear")
+        path = f"{where}.{key}" if key in ct.case_overrides else where
+        out[key] = f"{where} of {provenance_for(path, cfg.provenance, cfg.source_file)}"
+    return out
+
+
 def load_cases(cfg, ct_name: str) -> tuple[list[CaseConfig], list[Problem]]:
     """The case configs of a detailed coupling type ([front, rear]) and the problems loading them."""
     ct = cfg.coupling_types[ct_name]
@@ -107,8 +119,7 @@ def load_cases(cfg, ct_name: str) -> tuple[list[CaseConfig], list[Problem]]:
         return [], [Problem(base, "a detailed coupling needs the case file of its coupler pair, e.g. "
                                   "case: freight_detailed", None)]
     overrides = {**_gear_overrides(cfg, ct), **ct.case_overrides}
-    where = f"coupling_types.{ct_name}.case_overrides"
-    set_by = f"{where} (or the gear) of {provenance_for(where, cfg.provenance, cfg.source_file)}"
+    set_by = _set_by(cfg, ct_name, overrides)
     cases, problems = [], []
     cache: dict = {}
     for i, name in enumerate(names):

@@ -167,7 +167,7 @@ def test_a_bad_case_overrides_value_names_the_train_file_not_set(tmp_path):
     msg = str(info.value)
     assert "coupling_types.aar_e_detailed.case: the case file does not load" in msg
     assert f"solver.step_s: Input should be a valid number, unable to parse string as a number [set in " \
-           f"coupling_types.aar_e_detailed.case_overrides (or the gear) of {f}]" in msg
+           f"coupling_types.aar_e_detailed.case_overrides of {f}]" in msg
     assert "--set" not in msg
 
 

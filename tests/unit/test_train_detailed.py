@@ -68,8 +68,8 @@ def test_unknown_and_conventional_cases_are_refused():
 def test_case_overrides_errors_come_from_the_case():
     with pytest.raises(ConfigError, match=r"coupling_types\.det\.case: the case file does not load "
                                           r"\(.*freight_detailed\.yaml\): slacks\.d_lk_m: Input should be greater "
-                                          r"than or equal to 0 \[set in coupling_types\.det\.case_overrides \(or the gear\) "
-                                          r"of --set\] \(got -1\.0\)"):
+                                          r"than or equal to 0 \[set in coupling_types\.det\.case_overrides of --set\] "
+                                          r"\(got -1\.0\)"):
         _with_type({"kind": "detailed", "case": "freight_detailed", "case_overrides": {"slacks.d_lk_m": -1.0}})
 
 
