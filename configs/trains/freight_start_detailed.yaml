@@ -13,4 +13,11 @@ coupling_types:
     # of the case's sticking-state gear, so the detailed coupling and the lumped ones share one gear law
     # and differ only by the coupling model
     gear: friction
+    # the contacts' Coulomb friction regularized over 1e-3 m/s instead of the paper's 1e-2 m/s: a regularized
+    # friction holds a tangential load only while sliding at v_s F_t / (mu F_n), and this start-up holds 530 kN
+    # of draft from 16 s on; at 1e-2 m/s the knuckles drift sideways at 0.14 mm/s until the pair jackknifes at
+    # 17.5 s, at 1e-3 m/s ten times slower (tests/verification/test_sustained_pull.py; docs/trains.md,
+    # "Detailed couplings"). The paper's rig reverses its load every 0.1-1 s, where the drift does not add up.
+    case_overrides:
+      contacts.friction.parameters.stiction_velocity_m_s: 1.0e-3
 couplings: {default: aar_e, count: 50, positions: {"1": aar_e_detailed}}   # position 1: behind the locomotive

@@ -171,6 +171,29 @@ def test_a_bad_case_overrides_value_names_the_train_file_not_set(tmp_path):
     assert "--set" not in msg
 
 
+def test_case_overrides_from_two_train_files_are_each_named_by_their_own(tmp_path):
+    # a train extending another one adds to its detailed coupling's case_overrides: each bad value is reported
+    # with the file that set it, not with the first file that has the section
+    parent, child = tmp_path / "parent.yaml", tmp_path / "child.yaml"
+    parent.write_text("extends: freight_start_detailed.yaml\nname: parent\ncoupling_types:\n  aar_e_detailed:\n"
+                      "    case_overrides: {slacks.d_lk_m: -1.0}\n")
+    child.write_text("extends: parent.yaml\nname: child\ncoupling_types:\n  aar_e_detailed:\n"
+                     "    case_overrides: {solver.step_s: abc}\n")
+    with pytest.raises(ConfigError) as info:
+        TrainConfig.load(child)
+    msg = str(info.value)
+    assert f"slacks.d_lk_m: Input should be greater than or equal to 0 [set in coupling_types.aar_e_detailed." \
+           f"case_overrides of {parent}]" in msg
+    assert f"solver.step_s: Input should be a valid number, unable to parse string as a number [set in " \
+           f"coupling_types.aar_e_detailed.case_overrides of {child}]" in msg
+    # and the shipped file's own override is still applied under both
+    ok = tmp_path / "ok.yaml"
+    ok.write_text("extends: freight_start_detailed.yaml\nname: ok\ncoupling_types:\n  aar_e_detailed:\n"
+                  "    case_overrides: {solver.step_s: 1.0e-5}\n")
+    assert TrainConfig.load(ok).coupling_types["aar_e_detailed"].case_overrides == {
+        "contacts.friction.parameters.stiction_velocity_m_s": 1.0e-3, "solver.step_s": 1.0e-5}
+
+
 def test_differing_contact_sections_name_both_files_and_the_keys(tmp_path):
     from exudyn_coupler.documents.paths import resolve
 
