@@ -4,8 +4,8 @@
 # the freight case file. The table has one column per coupling and summary entry (coupling_1_kind,
 # coupling_1_max_tension_N, ...), so the detailed coupling's peak stands beside the lumped peak at
 # the same position in the all-lumped case.
-# Cost: a detailed case steps the whole train at the case's 1e-5 s: 25-70 s of wall time per
-# detailed case on a busy core (measured 25-67 s); the all-lumped case 0.05 s.
+# Cost: a detailed case steps the whole train at the case's step (2.5e-5 s): 3.4-4.5 s of wall time per
+# detailed case on two workers of the 2-core machine (2026-12-22, docs/studies.md); the all-lumped case 0.08 s.
 name: train_detailed_position
 description: loco + 3 wagons from bunched slack at full notch; the detailed coupling at positions 1-3
 kind: train
