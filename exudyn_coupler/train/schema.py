@@ -145,7 +145,27 @@ class CouplingType(Strict):
                                          "(configs/NAME.yaml or a path), or [front unit's case, rear unit's case] "
                                          "whose heads must mate")
     case_overrides: dict[str, Any] = Field(default_factory=dict, description="detailed: --set style overrides "
-                                           "applied to the case file(s), e.g. {solver.step_s: 2.0e-5}")
+                                           "applied to the case file(s), e.g. {solver.step_s: 2.0e-5}; a nested "
+                                           "mapping stands for its key paths ({solver: {step_s: 2.0e-5}})")
+
+    @field_validator("case_overrides", mode="before")
+    @classmethod
+    def _key_paths(cls, value: Any) -> Any:
+        """Nested mappings as key paths: a study's overrides arrive nested (``{solver: {step_s: ...}}``), and
+        applied as given such a mapping would replace the case's whole ``solver`` section."""
+        if not isinstance(value, dict) or not value:
+            return value
+        out: dict = {}
+
+        def walk(prefix: str, v: Any) -> None:
+            if isinstance(v, dict) and v:
+                for k, sub in v.items():
+                    walk(f"{prefix}.{k}" if prefix else str(k), sub)
+            else:
+                out[prefix] = v
+
+        walk("", value)
+        return out
 
     def cases(self) -> list[str]:
         """[front unit's case, rear unit's case] of a detailed coupling ([] for lumped)."""

@@ -118,3 +118,30 @@ def test_train_key_paths_for_studies():
     assert problem("solver.step_s.x") == "'solver.step_s' is a value, not a section"
     assert "valid keys under vehicle_types.wagon.davis: ['A_N'" in problem("vehicle_types.wagon.davis.X")
     assert problem("") == "empty key path or empty component"
+
+
+def test_case_overrides_as_key_paths_or_nested_mean_the_same():
+    dotted = _with_type({"kind": "detailed", "case": "freight_detailed",
+                         "case_overrides": {"solver.step_s": 5.0e-5, "contacts.friction.parameters.mu_d": 0.25}})
+    nested = _with_type({"kind": "detailed", "case": "freight_detailed",
+                         "case_overrides": {"solver": {"step_s": 5.0e-5}, "contacts": {"friction": {"parameters":
+                                                                                                  {"mu_d": 0.25}}}}})
+    for cfg in (dotted, nested):
+        assert cfg.coupling_types["det"].case_overrides == {"solver.step_s": 5.0e-5,
+                                                            "contacts.friction.parameters.mu_d": 0.25}
+        assert plan_train(cfg).step_s == 5.0e-5
+
+
+def test_a_study_sets_a_detailed_couplings_case_overrides():
+    # a study merges mapping values key by key, so its overrides reach the train nested: they must still be
+    # the case's key paths, not a 'solver' mapping that replaces the case's whole solver section
+    from exudyn_coupler.batch.spec import study_from_dict
+
+    study = study_from_dict({"kind": "train", "base": "freight_start_detailed", "overrides": {
+        "coupling_types.aar_e_detailed.case_overrides": {"solver.step_s": 1.0e-4,
+                                                         "contacts.friction.parameters.stiction_velocity_m_s": 1e-3}},
+        "cases": [{"name": "a"}]})
+    (case,) = study.expand()
+    assert case.config.coupling_types["aar_e_detailed"].case_overrides == {
+        "solver.step_s": 1.0e-4, "contacts.friction.parameters.stiction_velocity_m_s": 1e-3}
+    assert plan_train(case.config).step_s == 1.0e-4
