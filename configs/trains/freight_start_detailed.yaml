@@ -1,7 +1,7 @@
 # The 50-car start-up of freight_start_50 with the coupling behind the locomotive as the detailed
 # coupler pair of the freight case file (E-type heads, knuckles, contacts CF1-CF5, friction gears with
-# the car bodies as housings, the compiled contacts). The whole train then steps at the case's 2.5e-5 s
-# (docs/trains.md); what the 60 s start-up costs is measured in docs/benchmarks.md.
+# the car bodies as housings, the compiled contacts). The whole train then steps at its detailed coupling's
+# step (1e-4 s, below; docs/trains.md); what the 60 s start-up costs is measured in docs/benchmarks.md.
 extends: freight_start_50.yaml
 name: freight_start_detailed
 description: freight_start_50 with a detailed coupling at position 1 (behind the locomotive)
@@ -18,6 +18,13 @@ coupling_types:
     # of draft from 16 s on; at 1e-2 m/s the knuckles drift sideways at 0.14 mm/s until the pair jackknifes at
     # 17.5 s, at 1e-3 m/s ten times slower (tests/verification/test_sustained_pull.py; docs/trains.md,
     # "Detailed couplings"). The paper's rig reverses its load every 0.1-1 s, where the drift does not add up.
+    #
+    # the train's step: 1e-4 s instead of the freight case's 2.5e-5 s, which resolves the rig's 4.4 m/s slack
+    # impacts at 5 Hz; the impacts of this start-up are 0.07 m/s (0.3 m/s at a hard start). Over the 60 s, 1e-4 /
+    # 5e-5 / 2.5e-5 s give every coupling's peak within 3e-4 of each other and the detailed one within 5e-8; at a
+    # hard start (study train_detailed_position) the detailed gear peaks within 2e-4, its coupler contact peaks
+    # within 0.3 % (docs/trains.md, "Detailed couplings"). 60 s take 2.4 min on one core instead of 9.7 min.
     case_overrides:
       contacts.friction.parameters.stiction_velocity_m_s: 1.0e-3
+      solver.step_s: 1.0e-4
 couplings: {default: aar_e, count: 50, positions: {"1": aar_e_detailed}}   # position 1: behind the locomotive

@@ -102,7 +102,7 @@ def test_detailed_coupling_summary_and_prefixed_channels(tmp_path):
     det, lump = summ["couplings"]
     assert det["kind"] == "detailed" and lump["kind"] == "lumped"
     assert COUPLING_KEYS | {"max_coupler_tension_N", "max_coupler_compression_N", "cases"} <= set(det)
-    assert summ["step_s"] == 2.5e-5 and summ["detailed_positions"] == [1]
+    assert summ["step_s"] == 1.0e-4 and summ["detailed_positions"] == [1]     # the train file's case step
     # the coupling force is the mean of its two gear forces; the final force is its last sample
     mean = 0.5 * (r["C1.front_gear_force_N"] + r["C1.rear_gear_force_N"])
     np.testing.assert_array_equal(r["C1.force_N"], mean)

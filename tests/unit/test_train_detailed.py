@@ -21,13 +21,16 @@ def _with_type(ct: dict, **more):
     return _freight({"coupling_types.det": ct, "couplings.positions": {1: "det"}, **more})
 
 
-def test_shipped_detailed_scenario_plans_at_the_case_step():
+def test_shipped_detailed_scenario_plans_at_its_couplings_case_step():
     plan = plan_train(_freight({}))
     assert [c.kind for c in plan.couplings] == ["detailed", "lumped"]
     d = plan.detailed[0].law
     assert d.cases == ("freight_detailed", "freight_detailed")
-    # the train steps at the freight case's 2.5e-5 s (configs/base/freight.yaml), not its own 0.02 s
-    assert plan.config.solver.step_s == 0.02 and plan.step_s == 2.5e-5
+    # the train steps at its detailed coupling's case step, not at its own 0.02 s: the freight case's 2.5e-5 s
+    # (configs/base/freight.yaml), which the train file sets to 1e-4 s in the coupling's case_overrides
+    assert plan.config.solver.step_s == 0.02 and plan.step_s == 1.0e-4
+    no_override = _with_type({"kind": "detailed", "case": "freight_detailed"})
+    assert plan_train(no_override).step_s == 2.5e-5
     # bunched slack: the pair at its first buff contact, e0 = -free play / 2 = -(1.5 + 1.5 + 12) mm / 2
     assert d.slack_position == SLACK_POSITION["bunched"] == 1.0
     assert d.free_play_m == pytest.approx(0.015)
@@ -85,7 +88,7 @@ def test_lumped_only_keys_on_a_detailed_coupling_and_the_reverse():
 
 def test_output_sampling_is_checked_against_the_detailed_step():
     with pytest.raises(ConfigError, match=r"solver\.output_sample_s: must be >= solver\.step_s \(or the detailed "
-                                          r"couplings' step 2.5e-05 s\) \(got 1e-06\)"):
+                                          r"couplings' step 0\.0001 s\) \(got 1e-06\)"):
         _freight({"solver.output_sample_s": 1e-6})
 
 
