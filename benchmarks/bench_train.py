@@ -5,6 +5,7 @@ Usage::
     python benchmarks/bench_train.py [--set KEY=VALUE ...]          # freight_100_benchmark (lumped)
     python benchmarks/bench_train.py detailed --horizon 0.2         # one detailed coupling vs rig + lumped
     python benchmarks/bench_train.py scaling --horizon 0.05 --out DIR   # cars and detailed couplings: table, plot
+    python benchmarks/bench_train.py scaling --horizon 60 --wagons 2 50 --detailed --out DIR   # a subset
 
 ``detailed`` runs freight_start_detailed (1 locomotive + 50 wagons, the coupling behind the
 locomotive detailed) over a hard start (full notch from t = 0, so the slack runs out inside
@@ -112,6 +113,10 @@ def main() -> None:  # pragma: no cover - script
     ap.add_argument("--set", dest="overrides", action="append", default=[])
     ap.add_argument("--horizon", type=float, default=0.2, help="simulated time of the detailed runs [s]")
     ap.add_argument("--out", default=None, help="scaling: directory for scaling.md, scaling.json, scaling.png")
+    ap.add_argument("--wagons", type=int, nargs="*", default=[2, 10, 25, 50, 100],
+                    help="scaling: wagon counts of the series with one detailed coupling ([] : none)")
+    ap.add_argument("--detailed", type=int, nargs="*", default=[1, 2, 4, 8],
+                    help="scaling: detailed coupling counts of the series with 10 wagons ([] : none)")
     a = ap.parse_args()
     if a.mode == "benchmark":
         out = time_train(a.train, a.overrides)
@@ -120,7 +125,7 @@ def main() -> None:  # pragma: no cover - script
     elif a.mode == "detailed":
         print(json.dumps(detailed_cost(a.horizon), indent=1))
     else:
-        rows = scaling(a.horizon)
+        rows = scaling(a.horizon, a.wagons, a.detailed)
         print(table(rows))
         if a.out:
             d = Path(a.out)
