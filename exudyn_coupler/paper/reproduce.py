@@ -222,13 +222,9 @@ def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: b
     from .findings import qualitative
     from .table import table_csv, table_markdown
 
-    figs: list = []
     shipped, with_paper_model = split_paper_model(results)
-    if figures:
-        from .figures import draw_paper_figures
-
-        figs = draw_paper_figures(shipped, out / "figures", quick=quick, workers=workers or n_cpus(),
-                                  folders={k: folders[k] for k in shipped} if folders else None)
+    # the table first: a figure that fails leaves it behind (the drawing processes keep both cores busy, so
+    # making it while they draw saved nothing: 11.5-11.6 against 11.6-11.7 s for a quick reproduction)
     rows = comparison.compare(shipped)
     findings = qualitative(shipped)
     alt_rows = comparison.compare(with_paper_model) if with_paper_model else None
@@ -236,6 +232,12 @@ def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: b
     header = _header(quick, status, older)
     atomic_write_text(out / "table.md", table_markdown(rows, findings, header, alt_rows, alt_findings))
     atomic_write_text(out / "table.csv", table_csv(rows, alt_rows))
+    figs: list = []
+    if figures:
+        from .figures import draw_paper_figures
+
+        figs = draw_paper_figures(shipped, out / "figures", quick=quick, workers=workers or n_cpus(),
+                                  folders={k: folders[k] for k in shipped} if folders else None)
     return figs, findings
 
 

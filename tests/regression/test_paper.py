@@ -238,6 +238,20 @@ def test_figures_drawn_in_two_processes_are_those_drawn_in_one(quick_reproductio
             assert a.read_bytes() == b.read_bytes(), a.name
 
 
+def test_a_figure_that_fails_leaves_the_table_behind(tmp_path, monkeypatch):
+    from exudyn_coupler.paper import figures
+
+    def broken(results, out, quick=False):
+        raise RuntimeError("fig12 broke")
+
+    monkeypatch.setitem(figures.FIGURES, "fig12", broken)        # drawn in this process: workers=1
+    out = tmp_path / "repro"
+    with pytest.raises(RuntimeError, match="fig12 broke"):
+        reproduce(out, quick=True, extra=TINY, cases=[("passenger", "conventional", 5.0)], workers=1)
+    assert "passenger conventional 5 Hz: peak reaction" in (out / "table.md").read_text()
+    assert (out / "table.csv").is_file()
+
+
 def test_reproduce_resumes_marks_failed_cases_and_names_older_results(tmp_path, capsys):
     from exudyn_coupler.cli import main as cli
 
