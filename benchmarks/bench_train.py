@@ -8,11 +8,12 @@ Usage::
     python benchmarks/bench_train.py scaling --horizon 60 --wagons 2 50 --detailed --out DIR   # a subset
 
 ``detailed`` runs freight_start_detailed (1 locomotive + 50 wagons, the coupling behind the
-locomotive detailed) over a hard start (full notch from t = 0, so the slack runs out inside
+locomotive detailed, with its case's own step and friction, as the rig runs it) over a hard start (full notch from t = 0, so the slack runs out inside
 short horizons), the rig case of that coupling (freight_detailed at 5 Hz and at 0.5 Hz) over
 the same simulated time, and the all-lumped train over the same time; it prints the ratio
 train / (rig + lumped train) (target: <= 1.2).  ``scaling`` varies the number of
-wagons (one detailed coupling) and the number of detailed couplings (10 wagons).  Every line
+wagons (one detailed coupling) and the number of detailed couplings (10 wagons), with the train file's
+settings of its detailed coupling (its case_overrides: step 1e-4 s since 2026-12-22).  Every line
 carries the machine's load average: the machine may be shared, say so next to the numbers.
 """
 
@@ -25,12 +26,17 @@ import time
 from pathlib import Path
 
 
-def _hard_start(wagons: int, horizon_s: float, detailed_positions=(1,)) -> dict:
-    return {"consist": [{"type": "loco"}, {"type": "wagon", "count": wagons}], "couplings.count": wagons,
+def _hard_start(wagons: int, horizon_s: float, detailed_positions=(1,), as_the_rig: bool = False) -> dict:
+    """Overrides of freight_start_detailed for a hard start; ``as_the_rig``: the detailed coupling with its case's
+    own settings (step 2.5e-5 s, the paper's friction regularization), not the train file's case_overrides."""
+    over = {"consist": [{"type": "loco"}, {"type": "wagon", "count": wagons}], "couplings.count": wagons,
             "couplings.positions": {p: "aar_e_detailed" for p in detailed_positions},
             "notch_schedule": [{"time_s": 0.0, "notch": 8}], "solver.end_time_s": horizon_s,
             # lumped only: the train's own 0.02 s step, sampled at it
             "solver.output_sample_s": min(0.01, horizon_s / 10) if detailed_positions else 0.02}
+    if as_the_rig:
+        over["coupling_types.aar_e_detailed.case_overrides"] = {}
+    return over
 
 
 def time_train(name: str, overrides) -> dict:
@@ -63,7 +69,8 @@ def time_rig(case: str, horizon_s: float, frequency_hz: float) -> dict:
 
 def detailed_cost(horizon_s: float) -> dict:
     """One detailed coupling behind the locomotive against its rig case plus the lumped train."""
-    train = time_train("freight_start_detailed", _hard_start(50, horizon_s))
+    # like with like: the train's detailed coupling as the rig case runs it
+    train = time_train("freight_start_detailed", _hard_start(50, horizon_s, as_the_rig=True))
     lumped = time_train("freight_start_detailed", _hard_start(50, horizon_s, ()))
     rigs = {f: time_rig("freight_detailed", horizon_s, f) for f in (5.0, 0.5)}
     return {"train": train, "lumped_train": lumped, "rig": rigs,

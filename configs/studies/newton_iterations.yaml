@@ -4,7 +4,7 @@
 # tolerance 1e-6, and 8 and 2 at 1e-8 as the reference for what the tolerance leaves open.  Where the contact and
 # gear Jacobians are cheap (the compiled contacts), fewer iterations per Jacobian cost less per step
 # (docs/benchmarks.md, "Newton's modified iterations"); the study shows what they change (docs/validation.md,
-# "Modified Newton's iterations").  Cost: 40 runs, on 2 idle cores about 3 minutes (2026-12-22).
+# "Modified Newton's iterations").  Cost: 40 runs, 119 s on 2 idle cores (2026-12-22).
 name: newton_iterations
 description: modified Newton iterations per Jacobian 8 (shipped) / 3 / 2 at tolerance 1e-6, and 8 / 2 at 1e-8, the paper's eight cases, five cycles
 base: passenger_detailed          # each case names its own base

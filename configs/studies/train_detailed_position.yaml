@@ -4,8 +4,9 @@
 # the freight case file. The table has one column per coupling and summary entry (coupling_1_kind,
 # coupling_1_max_tension_N, ...), so the detailed coupling's peak stands beside the lumped peak at
 # the same position in the all-lumped case.
-# Cost: a detailed case steps the whole train at the case's step (2.5e-5 s): 3.4-4.5 s of wall time per
-# detailed case on two workers of the 2-core machine (2026-12-22, docs/studies.md); the all-lumped case 0.08 s.
+# Cost: a detailed case steps the whole train at its detailed coupling's step (1e-4 s, from
+# freight_start_detailed's case_overrides): 1.3-1.5 s of wall time per detailed case on one worker
+# (2026-12-22, docs/studies.md); the all-lumped case 0.08 s.
 name: train_detailed_position
 description: loco + 3 wagons from bunched slack at full notch; the detailed coupling at positions 1-3
 kind: train
@@ -20,7 +21,7 @@ overrides:
   notch_schedule: [{time_s: 0.0, notch: 8}]
   solver.end_time_s: 0.8          # the last run-out peaks at 0.63 s (lumped)
   # the lumped couplings resolve the snatch at 1 ms (16 ms between two run-outs is 160 steps); a
-  # detailed coupling makes the train step at its case's 1e-5 s anyway
+  # detailed coupling makes the train step at its coupling's 1e-4 s anyway
   solver.step_s: 0.001
   solver.output_sample_s: 0.002
 cases:

@@ -16,12 +16,12 @@ coupling_types:
     # the contacts' Coulomb friction regularized over 1e-3 m/s instead of the paper's 1e-2 m/s: a regularized
     # friction holds a tangential load only while sliding at v_s F_t / (mu F_n), and this start-up holds 530 kN
     # of draft from 16 s on; at 1e-2 m/s the knuckles drift sideways at 0.14 mm/s until the pair jackknifes at
-    # 17.5 s, at 1e-3 m/s ten times slower (tests/verification/test_sustained_pull.py; docs/trains.md,
+    # 17.5 s, at 1e-3 m/s 10-15 times slower (tests/verification/test_sustained_pull.py; docs/trains.md,
     # "Detailed couplings"). The paper's rig reverses its load every 0.1-1 s, where the drift does not add up.
     #
     # the train's step: 1e-4 s instead of the freight case's 2.5e-5 s, which resolves the rig's 4.4 m/s slack
     # impacts at 5 Hz; the impacts of this start-up are 0.07 m/s (0.3 m/s at a hard start). Over the 60 s, 1e-4 /
-    # 5e-5 / 2.5e-5 s give every coupling's peak within 3e-4 of each other and the detailed one within 5e-8; at a
+    # 5e-5 / 2.5e-5 s give every coupling's peak within 3.1e-4 of each other and the detailed one within 5e-8; at a
     # hard start (study train_detailed_position) the detailed gear peaks within 2e-4, its coupler contact peaks
     # within 0.3 % (docs/trains.md, "Detailed couplings"). 60 s take 2.4 min on one core instead of 9.7 min.
     case_overrides:

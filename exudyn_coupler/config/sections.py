@@ -157,7 +157,9 @@ class Solver(Strict):
     newton_absolute_tolerance: float = Field(default=1e-10, gt=0, description="implicit: Newton absolute tolerance")
     modified_newton: bool = Field(default=True, description="implicit: reuse the Jacobian while Newton converges")
     modified_newton_iterations: int = Field(default=MODIFIED_NEWTON_ITERATIONS, ge=1, le=100, description=
-                                            "implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's maxModifiedNewtonIterations, whose default is 8); the tolerance stays, so does the converged solution")
+                                            "implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's "
+                                            "maxModifiedNewtonIterations, whose default is 8); the tolerance stays, but "
+                                            "docs/validation.md shows what it changes (not the default)")
     jacobian: Literal["auto", "analytic", "numerical"] = Field(
         default="auto", description="implicit: 'numerical' differentiates the whole system (contacts with "
                                     "friction and user-function gears included); 'analytic' uses Exudyn's item "

@@ -39,7 +39,7 @@ IMPLICIT_METHODS = tuple(m for m, e in SOLVERS.items() if e.family == "implicit"
 
 #: modified Newton: iterations on one Jacobian before Exudyn updates it (Exudyn's ``maxModifiedNewtonIterations``;
 #: its own default, shipped).  Fewer cost less per step where the Jacobians are cheap (compiled contacts: 2 gives
-#: 3.2 instead of 4.75 Newton iterations per freight 5 Hz step, 10-15 % less time) and move the contact peaks
+#: 3.2 instead of 4.75 Newton iterations per freight 5 Hz step, 10-18 % less time) and move the contact peaks
 #: within their spread, as any perturbation does; the study ``newton_iterations`` says what else they change
 #: (docs/validation.md, "Modified Newton's iterations").
 MODIFIED_NEWTON_ITERATIONS = 8

@@ -127,6 +127,11 @@ def apply_overrides(data: dict, overrides: Sequence[str] | Mapping[str, Any] | N
         parts = key_parts(key)
         node: Any = data
         for i, part in enumerate(parts[:-1]):
+            rest = ".".join(parts[i:])
+            if isinstance(node, dict) and rest in node:
+                # a mapping keyed by key paths (a train's case_overrides): the rest of the path is one of its keys
+                parts = parts[:i] + [rest]
+                break
             node = _descend(node, part, parts[:i + 1], key, src)
         _assign(node, parts, value, key, src)
         record_source(prov, value, ".".join(parts), src)

@@ -122,8 +122,9 @@ class CouplingType(Strict):
     the train's ``gear`` in place of the case's draft gears if given:
     yokes, couplers, knuckles, the contacts CF1-CF6 and both draft gears, with
     the car bodies as the gear housings; masses, gears, contour, slacks,
-    contact laws and the solver step come from the case (its excitation,
-    support and locking spring are the rig's and are not used).
+    contact laws and the solver step come from the case, as ``case_overrides``
+    leave them (its excitation, support and locking spring are the rig's and are
+    not used).
     """
 
     kind: Literal["lumped", "detailed"] = Field(default="lumped", description="lumped force element or "
@@ -151,18 +152,27 @@ class CouplingType(Strict):
     @field_validator("case_overrides", mode="before")
     @classmethod
     def _key_paths(cls, value: Any) -> Any:
-        """Nested mappings as key paths: a study's overrides arrive nested (``{solver: {step_s: ...}}``), and
-        applied as given such a mapping would replace the case's whole ``solver`` section."""
+        """A nested mapping under a plain key stands for its key paths: a study's overrides arrive nested
+        (``{solver: {step_s: ...}}``), and applied as given such a mapping would replace the case's whole
+        ``solver`` section. A key path's own value is kept whole (``draft_gears.right: {model: ...}`` replaces
+        that gear, as ``--set`` does). One path given both ways (``solver.step_s`` and ``solver: {step_s}``,
+        e.g. by two train files) is an error: which one was meant cannot be told."""
         if not isinstance(value, dict) or not value:
             return value
         out: dict = {}
 
-        def walk(prefix: str, v: Any) -> None:
-            if isinstance(v, dict) and v:
-                for k, sub in v.items():
-                    walk(f"{prefix}.{k}" if prefix else str(k), sub)
-            else:
-                out[prefix] = v
+        def walk(prefix: str, mapping: dict) -> None:
+            for k, v in mapping.items():
+                if not isinstance(k, str) or not k:
+                    raise ValueError(f"keys are key paths (strings), got {k!r}")
+                path = f"{prefix}.{k}" if prefix else k
+                if "." not in k and isinstance(v, dict) and v:
+                    walk(path, v)
+                elif path in out:
+                    raise ValueError(f"'{path}' is given twice, as a key path and nested under "
+                                     f"'{path.split('.')[0]}' ({out[path]!r} and {v!r}); give it once")
+                else:
+                    out[path] = v
 
         walk("", value)
         return out
@@ -249,7 +259,9 @@ class TrainSolver(Strict):
     modified_newton: bool = Field(default=True, description="keep the Jacobian while Newton converges "
                                   "(Exudyn's modified Newton)")
     modified_newton_iterations: int = Field(default=MODIFIED_NEWTON_ITERATIONS, ge=1, le=100, description=
-                                            "implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's maxModifiedNewtonIterations, whose default is 8); the tolerance stays, so does the converged solution")
+                                            "implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's "
+                                            "maxModifiedNewtonIterations, whose default is 8); the tolerance stays, but "
+                                            "docs/validation.md shows what it changes (not the default)")
     velocity_regularization_m_s: float = Field(default=0.01, gt=0, description="standing_friction: regularized: "
                                                "resistance and brake forces use tanh(v / this) for sgn(v)")
     standing_friction: Literal["stick", "regularized"] = Field(

@@ -141,10 +141,37 @@ def test_a_study_sets_a_detailed_couplings_case_overrides():
     from exudyn_coupler.batch.spec import study_from_dict
 
     study = study_from_dict({"kind": "train", "base": "freight_start_detailed", "overrides": {
-        "coupling_types.aar_e_detailed.case_overrides": {"solver.step_s": 1.0e-4,
-                                                         "contacts.friction.parameters.stiction_velocity_m_s": 1e-3}},
+        "coupling_types.aar_e_detailed.case_overrides": {"solver.step_s": 5.0e-5, "solver.jacobian": "analytic"}},
         "cases": [{"name": "a"}]})
     (case,) = study.expand()
+    # the study's keys replace the file's entry of the same path and add the new one; the file's others stay
     assert case.config.coupling_types["aar_e_detailed"].case_overrides == {
-        "solver.step_s": 1.0e-4, "contacts.friction.parameters.stiction_velocity_m_s": 1e-3}
-    assert plan_train(case.config).step_s == 1.0e-4
+        "contacts.friction.parameters.stiction_velocity_m_s": 1e-3, "solver.step_s": 5.0e-5,
+        "solver.jacobian": "analytic"}
+    assert plan_train(case.config).step_s == 5.0e-5
+
+
+def test_a_key_path_into_case_overrides_sets_that_entry():
+    # --set coupling_types.X.case_overrides.solver.step_s=...: the rest of the path is one key of the mapping
+    cfg = TrainConfig.load("freight_start_detailed", ["coupling_types.aar_e_detailed.case_overrides.solver.step_s=5e-5"])
+    assert cfg.coupling_types["aar_e_detailed"].case_overrides == {
+        "contacts.friction.parameters.stiction_velocity_m_s": 1e-3, "solver.step_s": 5.0e-5}
+    assert plan_train(cfg).step_s == 5.0e-5
+
+
+def test_case_overrides_keep_a_key_paths_mapping_whole_and_refuse_one_path_given_twice():
+    from exudyn_coupler.train.schema import CouplingType
+
+    gear = {"model": "polymer", "parameters": {"a": 1.0}}
+    # a key path's mapping replaces what is there (as --set does), it is not merged key by key
+    assert CouplingType._key_paths({"draft_gears.right": gear}) == {"draft_gears.right": gear}
+    assert CouplingType._key_paths({"draft_gears": {"right": gear}}) == {"draft_gears.right.model": "polymer",
+                                                                         "draft_gears.right.parameters.a": 1.0}
+    for twice in ({"solver.step_s": 1e-4, "solver": {"step_s": 5e-5}}, {"solver": {"step_s": 5e-5}, "solver.step_s": 1e-4}):
+        with pytest.raises(ValueError, match=r"'solver\.step_s' is given twice"):
+            CouplingType._key_paths(twice)
+    with pytest.raises(ValueError, match="keys are key paths"):
+        CouplingType._key_paths({1: 2.0})
+    with pytest.raises(ConfigError, match=r"coupling_types\.det\.case_overrides.*given twice"):
+        _with_type({"kind": "detailed", "case": "freight_detailed",
+                    "case_overrides": {"solver.step_s": 1e-4, "solver": {"step_s": 5e-5}}})
