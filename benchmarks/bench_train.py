@@ -32,6 +32,8 @@ def _hard_start(wagons: int, horizon_s: float, detailed_positions=(1,), as_the_r
     over = {"consist": [{"type": "loco"}, {"type": "wagon", "count": wagons}], "couplings.count": wagons,
             "couplings.positions": {p: "aar_e_detailed" for p in detailed_positions},
             "notch_schedule": [{"time_s": 0.0, "notch": 8}], "solver.end_time_s": horizon_s,
+            # Exudyn's modified Newton as in the tables of docs/trains.md (the train file's 2 is for its slow start-up)
+            "solver.modified_newton_iterations": 8,
             # lumped only: the train's own 0.02 s step, sampled at it
             "solver.output_sample_s": min(0.01, horizon_s / 10) if detailed_positions else 0.02}
     if as_the_rig:

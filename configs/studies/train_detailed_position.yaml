@@ -23,6 +23,9 @@ overrides:
   # the lumped couplings resolve the snatch at 1 ms (16 ms between two run-outs is 160 steps); a
   # detailed coupling makes the train step at its coupling's 1e-4 s anyway
   solver.step_s: 0.001
+  # Exudyn's 8, not the 2 of freight_start_detailed: at this hard start 2 made the detailed cases slower
+  # (2.1 / 2.6 s against 1.4 / 1.3 s at positions 2 / 3) and moved the gear peak at position 2 by +0.2 %
+  solver.modified_newton_iterations: 8
   solver.output_sample_s: 0.002
 cases:
   - {name: all_lumped}

@@ -23,8 +23,16 @@ coupling_types:
     # impacts at 5 Hz; the impacts of this start-up are 0.07 m/s (0.3 m/s at a hard start). Over the 60 s, 1e-4 /
     # 5e-5 / 2.5e-5 s give every coupling's peak within 3.1e-4 of each other and the detailed one within 5e-8; at a
     # hard start (study train_detailed_position) the detailed gear peaks within 2e-4, its coupler contact peaks
-    # within 0.3 % (docs/trains.md, "Detailed couplings"). 60 s take 2.4 min on one core instead of 9.7 min.
+    # within 0.3 % (docs/trains.md, "Detailed couplings"). 60 s take 2.4 min on one core instead of 9.7 min
+    # (1.8 min with the modified Newton setting at the end).
     case_overrides:
       contacts.friction.parameters.stiction_velocity_m_s: 1.0e-3
       solver.step_s: 1.0e-4
 couplings: {default: aar_e, count: 50, positions: {"1": aar_e_detailed}}   # position 1: behind the locomotive
+# modified Newton: a new Jacobian after 2 iterations instead of Exudyn's 8 (docs/validation.md, "Modified
+# Newton's iterations"): 106 s instead of 142 s of solve for the 60 s on an idle core, every coupling's peak
+# tension within 9e-8 of the run with 8, the coupler angles within 0.4 %. This train has no gear with a
+# sticking state (the detailed coupling's gear is the stateless `friction`), where the rig study found 2
+# unsafe. Not for hard starts: study train_detailed_position keeps 8 (docs/trains.md, "Detailed couplings").
+solver:
+  modified_newton_iterations: 2
