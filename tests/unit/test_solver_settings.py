@@ -36,7 +36,7 @@ def test_modified_newton_iterations_of_a_train_reach_exudyn():
     assert _newton(build_train(cfg).solver_plan()).maxModifiedNewtonIterations == 3
 
 
-@pytest.mark.parametrize("value", ["0", "-1", "1.5", "true", "many"])
+@pytest.mark.parametrize("value", ["0", "-1", "101", "1.5", "true", "many"])
 def test_bad_modified_newton_iterations_name_the_key(value):
     with pytest.raises(ConfigError, match=r"solver\.modified_newton_iterations"):
         CaseConfig.load("passenger_detailed", [f"solver.modified_newton_iterations={value}"])
