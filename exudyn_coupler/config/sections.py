@@ -10,7 +10,8 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from ..documents.document import Strict
-from .solvers import EXPLICIT_METHODS, IMPLICIT_METHODS, MODIFIED_NEWTON_ITERATIONS, SOLVERS
+from .solvers import (EXPLICIT_METHODS, IMPLICIT_METHODS, MODIFIED_NEWTON_ITERATIONS, MODIFIED_NEWTON_ITERATIONS_HELP,
+                      SOLVERS)
 
 __all__ = ["BodySpec", "Bodies", "Slacks", "GeometrySpec", "DraftGearSpec", "DraftGears", "LockingSpring",
            "Excitation", "Solver", "Conventional", "InitialState", "Outputs", "Limits"]
@@ -156,10 +157,8 @@ class Solver(Strict):
                                              "\"The Newton tolerance\")")
     newton_absolute_tolerance: float = Field(default=1e-10, gt=0, description="implicit: Newton absolute tolerance")
     modified_newton: bool = Field(default=True, description="implicit: reuse the Jacobian while Newton converges")
-    modified_newton_iterations: int = Field(default=MODIFIED_NEWTON_ITERATIONS, ge=1, le=100, description=
-                                            "implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's "
-                                            "maxModifiedNewtonIterations, whose default is 8); the tolerance stays, but "
-                                            "docs/validation.md shows what it changes (not the default)")
+    modified_newton_iterations: int = Field(default=MODIFIED_NEWTON_ITERATIONS, ge=1, le=100,
+                                            description=MODIFIED_NEWTON_ITERATIONS_HELP)
     jacobian: Literal["auto", "analytic", "numerical"] = Field(
         default="auto", description="implicit: 'numerical' differentiates the whole system (contacts with "
                                     "friction and user-function gears included); 'analytic' uses Exudyn's item "

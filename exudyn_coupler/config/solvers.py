@@ -7,7 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SolverEntry", "SOLVERS", "EXPLICIT_METHODS", "IMPLICIT_METHODS", "MODIFIED_NEWTON_ITERATIONS"]
+__all__ = ["SolverEntry", "SOLVERS", "EXPLICIT_METHODS", "IMPLICIT_METHODS", "MODIFIED_NEWTON_ITERATIONS",
+           "MODIFIED_NEWTON_ITERATIONS_HELP"]
 
 
 @dataclass(frozen=True)
@@ -43,3 +44,7 @@ IMPLICIT_METHODS = tuple(m for m, e in SOLVERS.items() if e.family == "implicit"
 #: within their spread, as any perturbation does; the study ``newton_iterations`` says what else they change
 #: (docs/validation.md, "Modified Newton's iterations").
 MODIFIED_NEWTON_ITERATIONS = 8
+#: its description in the case and the train schemas
+MODIFIED_NEWTON_ITERATIONS_HELP = ("implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's "
+                                   "maxModifiedNewtonIterations, whose default is 8); the tolerance stays, but "
+                                   "docs/validation.md shows what it changes (not the default)")

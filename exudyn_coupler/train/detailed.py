@@ -104,8 +104,11 @@ def _set_by(cfg, ct_name: str, overrides: Mapping[str, Any]) -> dict[str, str]:
     in the train file that set that entry (a train file extending another one may add to its overrides)."""
     ct, out = cfg.coupling_types[ct_name], {}
     for key in overrides:
-        where = f"coupling_types.{ct_name}." + ("case_overrides" if key in ct.case_overrides else "gear")
-        path = f"{where}.{key}" if key in ct.case_overrides else where
+        if key in ct.case_overrides:
+            where = f"coupling_types.{ct_name}.case_overrides"
+            path = f"{where}.{key}"
+        else:
+            where = path = f"coupling_types.{ct_name}.gear"
         out[key] = f"{where} of {provenance_for(path, cfg.provenance, cfg.source_file)}"
     return out
 

@@ -21,7 +21,7 @@ from typing import Any, ClassVar, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from ..config.solvers import IMPLICIT_METHODS, MODIFIED_NEWTON_ITERATIONS
+from ..config.solvers import IMPLICIT_METHODS, MODIFIED_NEWTON_ITERATIONS, MODIFIED_NEWTON_ITERATIONS_HELP
 from ..documents.document import Document, Strict, name_problem
 from .checks import semantic_problems
 from .schema_drive import NotchPower, NotchSteps, PowerLimitedBrake, ResistanceOptions, TonnageResistance
@@ -258,10 +258,8 @@ class TrainSolver(Strict):
     newton_relative_tolerance: float = Field(default=1e-8, gt=0)
     modified_newton: bool = Field(default=True, description="keep the Jacobian while Newton converges "
                                   "(Exudyn's modified Newton)")
-    modified_newton_iterations: int = Field(default=MODIFIED_NEWTON_ITERATIONS, ge=1, le=100, description=
-                                            "implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's "
-                                            "maxModifiedNewtonIterations, whose default is 8); the tolerance stays, but "
-                                            "docs/validation.md shows what it changes (not the default)")
+    modified_newton_iterations: int = Field(default=MODIFIED_NEWTON_ITERATIONS, ge=1, le=100,
+                                            description=MODIFIED_NEWTON_ITERATIONS_HELP)
     velocity_regularization_m_s: float = Field(default=0.01, gt=0, description="standing_friction: regularized: "
                                                "resistance and brake forces use tanh(v / this) for sgn(v)")
     standing_friction: Literal["stick", "regularized"] = Field(
