@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..laws.draftgear.base import DraftGearLaw
 from ..laws.draftgear.polymer import PolymerLaw
@@ -30,6 +29,15 @@ __all__ = [
     "POLYMER_GAMMA3",
     "POLYMER_R",
 ]
+
+
+def least_squares(*args: Any, **kwargs: Any):
+    """:func:`scipy.optimize.least_squares`, imported at the first fit: scipy takes over half a second to import,
+    and every reader of the reference curves (a reproduction and each of its drawing processes) imports this
+    package without fitting anything."""
+    from scipy.optimize import least_squares as scipy_least_squares
+
+    return scipy_least_squares(*args, **kwargs)
 
 
 def round_sig(value: float, digits: int = 6) -> float:

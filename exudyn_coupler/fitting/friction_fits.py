@@ -11,12 +11,11 @@ import math
 from typing import Any, Sequence
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..laws.draftgear.friction import FrictionWedgeLaw, LockedFrictionWedgeLaw, cole_friction_coefficient
 from ..laws.draftgear.registry import force_along_path
 from ..laws.ops import NUMPY_OPS
-from .fitters import register_fitter, round_sig
+from .fitters import least_squares, register_fitter, round_sig
 from .reference import FRICTION_WEDGE_ANGLE_RAD, ReferenceCurves, load_reference_curves
 from .report import FitReport, evaluate_fit
 

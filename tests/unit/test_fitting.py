@@ -333,3 +333,17 @@ def test_docs_tables_match_fresh_fit(fresh_fits):
     text = (REPO / "docs" / "draftgears.md").read_text()
     block = text[text.index(DOCS_BEGIN) + len(DOCS_BEGIN): text.index(DOCS_END)]
     assert block.strip() == fitted_tables_markdown(fresh_fits).strip()
+
+
+def test_reading_the_reference_curves_does_not_import_scipy_optimize():
+    """The reproduction's main process and each of its drawing processes read the reference curves and fit
+    nothing: scipy's optimizer (over half a second to import) is loaded by the first fit only."""
+    import subprocess
+    import sys
+
+    code = ("import sys, exudyn_coupler.fitting, exudyn_coupler.paper.figures, exudyn_coupler.paper.findings\n"
+            "from exudyn_coupler.fitting.reference import load_reference_curves\n"
+            "load_reference_curves('polymer'), load_reference_curves('friction')\n"
+            "print('scipy.optimize' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.stdout.strip() == "False", out.stderr
