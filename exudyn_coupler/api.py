@@ -356,19 +356,20 @@ def study_plan(study: Study | str | Path | Mapping, out_dir: str | Path | None =
 
 def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = None,
               overrides: Sequence[str] = (), cases: Sequence[str] | None = None, progress: bool = True,
-              paper_contact_law: bool = True):
+              paper_contact_law: bool = True, figure_formats: Sequence[str] | str | None = None):
     """The paper's eight cases in parallel, Figs 12-20 and the comparison table (as ``exudyn-coupler reproduce``).
 
     ``cases`` are keys such as ``passenger_detailed_f5`` (a subset of the eight); ``paper_contact_law``:
     also run the detailed cases with the paper's contact model and show its values in the table where
-    they differ.  See :func:`exudyn_coupler.paper.reproduce.reproduce` for the outputs.
+    they differ; ``figure_formats``: some of ``png``, ``pdf``, ``svg`` (default PNG for a quick run, PNG and PDF
+    for a full one).  See :func:`exudyn_coupler.paper.reproduce.reproduce` for the outputs.
     """
     from .paper.reproduce import reproduce as _reproduce
 
     check_argument("out_dir", out_dir, PATH, "a folder path (str or Path)")
     check_argument("paper_contact_law", paper_contact_law, (bool,), "True or False")
     return _reproduce(out_dir, quick=quick, workers=workers, extra=list(overrides), cases=cases, progress=progress,
-                      paper_contact_law=paper_contact_law)
+                      paper_contact_law=paper_contact_law, figure_formats=figure_formats)
 
 
 def animate(result_dir: str | Path, out: str | Path | None = None, **options: Any) -> Path:

@@ -8,20 +8,31 @@ from pathlib import Path
 
 from .. import api
 from ..errors import Interrupted, ResultFileError
+from ..paper.figures import check_formats
 from .registry import command
 
 __all__: list[str] = []
 
 
+def _formats(text: str) -> tuple:
+    try:
+        return check_formats(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def _reproduce_args(p):
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--quick", action="store_true",
-                   help="fewer cycles (1 at 5 Hz, 0.35 at 0.5 Hz) and 0.2 ms sampling: about two minutes")
+                   help="fewer cycles (1 at 5 Hz, 0.35 at 0.5 Hz), 0.2 ms sampling and PNG figures only: about 10-15 s "
+                        "on 2 cores once the contact kernels are compiled (the first run compiles them)")
     p.add_argument("--workers", type=int, default=None, help="parallel processes (default: all CPUs)")
     p.add_argument("--case", action="append", default=[], metavar="COUPLING_MODEL_FHZ",
                    help="run only these cases, e.g. passenger_detailed_f5 (repeatable)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
                    help="override applied to every case (repeatable)")
+    p.add_argument("--figure-formats", type=_formats, default=None, metavar="FMT[,FMT]",
+                   help="formats of the figures, some of png, pdf, svg (default: png for --quick, png,pdf otherwise)")
     p.add_argument("--paper-contact-law", action=argparse.BooleanOptionalAction, default=True,
                    help="also run the detailed cases with the paper's contact model (impact law, static/dynamic "
                         "friction) and show its values in the table where they differ (default: yes)")
@@ -31,7 +42,8 @@ def _reproduce_args(p):
 def _reproduce(args) -> int:
     try:
         res = api.reproduce(args.out, quick=args.quick, workers=args.workers, overrides=args.overrides,
-                            cases=args.case or None, progress=True, paper_contact_law=args.paper_contact_law)
+                            cases=args.case or None, progress=True, paper_contact_law=args.paper_contact_law,
+                            figure_formats=args.figure_formats)
     except Interrupted as exc:
         print(f"\ninterrupted: {exc}; completed cases are kept in {args.out}; run the same command again to resume",
               file=sys.stderr)

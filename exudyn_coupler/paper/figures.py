@@ -14,7 +14,7 @@ each curve marked with its value (the 1 ms value compared with the paper beside 
 table.md), and "quick run: N cycles" on the figures of a quick reproduction.
 
 Each figure has a builder ``build(results) -> (Figure, stem)`` in :data:`BUILDERS`;
-:data:`FIGURES` holds the functions that also save it (PNG and PDF).
+:data:`FIGURES` holds the functions that also save it (in :data:`FORMATS`: PNG and PDF unless told).
 """
 
 from __future__ import annotations
@@ -28,7 +28,8 @@ from .comparison import case_key
 from .figure_processes import run_in_processes
 from ..figures import marks
 
-__all__ = ["case_key", "draw_paper_figures", "FIGURES", "BUILDERS", "extremes_only", "LAST_DRAW"]
+__all__ = ["case_key", "draw_paper_figures", "FIGURES", "BUILDERS", "FORMATS", "check_formats", "extremes_only",
+           "LAST_DRAW"]
 
 log = logging.getLogger(__name__)
 
@@ -45,16 +46,35 @@ def _figure(ncols: int = 2, height: float = 3.6):
     return fig, axes
 
 
-def _save(fig, out: Path, stem: str, quick: bool = False) -> list[Path]:
+#: the formats a figure can be saved in (each is one more rendering: 0.2-0.4 s per figure)
+FORMATS = ("png", "pdf", "svg")
+
+
+def check_formats(formats) -> tuple[str, ...]:
+    """``formats`` as a tuple of :data:`FORMATS` (a list, a tuple or one comma-separated str); ValueError naming
+    what is not one of them."""
+    items = formats.split(",") if isinstance(formats, str) else formats
+    if not isinstance(items, (list, tuple)) or not items or not all(isinstance(f, str) for f in items):
+        raise ValueError(f"figure formats must be a non-empty list of {', '.join(FORMATS)}, got {formats!r}")
+    out = tuple(dict.fromkeys(f.strip().lower().lstrip(".") for f in items))
+    bad = [f for f in out if f not in FORMATS]
+    if bad:
+        raise ValueError(f"unknown figure format(s) {bad}; expected some of {', '.join(FORMATS)}")
+    return out
+
+
+def _save(fig, out: Path, stem: str, quick: bool = False, formats: tuple = ("png", "pdf")) -> list[Path]:
     if quick:
         marks.quick_note(fig, getattr(fig, "_results_drawn", []))
     out.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     paths = []
-    for ext in ("png", "pdf"):
+    for ext in formats:
         p = out / f"{stem}.{ext}"
         fig.savefig(p, dpi=150)
         paths.append(p)
+    for ext in set(FORMATS) - set(formats):     # the same figure of an earlier run in a format not drawn now is stale
+        (out / f"{stem}.{ext}").unlink(missing_ok=True)
     return paths
 
 
@@ -319,16 +339,17 @@ BUILDERS = {"fig12": build_fig12, "fig13": build_fig13, "fig14": build_fig14, "f
 
 
 def _saver(build):
-    def draw(results, out, quick: bool = False) -> list[Path]:
+    def draw(results, out, quick: bool = False, formats: tuple = ("png", "pdf")) -> list[Path]:
         fig, stem = build(results)
-        return _save(fig, Path(out), stem, quick)
+        return _save(fig, Path(out), stem, quick, formats)
 
     draw.__name__ = build.__name__.replace("build_", "")
-    draw.__doc__ = f"Draw and save {draw.__name__} (PNG and PDF) into ``out``; ``quick`` marks a quick run."
+    draw.__doc__ = (f"Draw and save {draw.__name__} into ``out`` (one file per format of ``formats``, and no older "
+                    "file of it in another format); ``quick`` marks a quick run.")
     return draw
 
 
-#: figure name -> ``(results, out_dir, quick=False) -> [paths]``
+#: figure name -> ``(results, out_dir, quick=False, formats=("png", "pdf")) -> [paths]``
 FIGURES = {name: _saver(build) for name, build in BUILDERS.items()}
 
 
@@ -337,8 +358,9 @@ FIGURE_PROCESSES = 3
 
 
 def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick: bool = False,
-                       workers: int = 1, folders: Mapping[str, str | Path] | None = None) -> list[Path]:
-    """Draw Figs 12-20 (PNG and PDF) from results keyed by :func:`case_key`.
+                       workers: int = 1, folders: Mapping[str, str | Path] | None = None,
+                       formats: tuple = ("png", "pdf")) -> list[Path]:
+    """Draw Figs 12-20 (each in ``formats``) from results keyed by :func:`case_key`.
 
     Parameters
     ----------
@@ -355,10 +377,14 @@ def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick
         the figures to this process, with a warning.
     folders : mapping of str to path, optional
         The result folder of each key of ``results``.
+    formats : tuple of str
+        Some of :data:`FORMATS` (checked by :func:`check_formats`); a figure's file in another format, left by an
+        earlier run, is removed.
 
     The same files in the same order either way; :data:`LAST_DRAW` says how many processes drew them.
     """
     out = Path(out_dir)
+    formats = check_formats(formats)
     names = list(FIGURES)
     n = min(workers, FIGURE_PROCESSES, len(names))
     if n > 1 and folders is not None and set(folders) == set(results):
@@ -366,15 +392,15 @@ def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick
         order = sorted(names, key=lambda name: name not in ("fig20", "fig17", "fig18"))
         paths = {k: str(v) for k, v in folders.items()}
         try:
-            drawn = dict(zip(order, run_in_processes(_draw_one, [(name, paths, str(out), quick) for name in order],
-                                                     n)))
+            tasks = [(name, paths, str(out), quick, formats) for name in order]
+            drawn = dict(zip(order, run_in_processes(_draw_one, tasks, n)))
             LAST_DRAW.update(processes=len({pid for _, pid in drawn.values()}))
             return [Path(p) for name in names for p in drawn[name][0]]
         except BrokenProcessPool as exc:
             log.warning("figures: the drawing processes did not run (%s); drawing them here", exc)
     here: list[Path] = []
     for name in names:
-        here += FIGURES[name](results, out, quick)
+        here += FIGURES[name](results, out, quick, formats)
     LAST_DRAW.update(processes=1)
     return here
 
@@ -387,7 +413,8 @@ LAST_DRAW: dict = {"processes": 0}
 _LOADED: dict = {}
 
 
-def _draw_one(name: str, folders: Mapping[str, str], out_dir: str, quick: bool) -> tuple[list[str], int]:
+def _draw_one(name: str, folders: Mapping[str, str], out_dir: str, quick: bool,
+              formats: tuple) -> tuple[list[str], int]:
     """One figure in a drawing process, from the results in ``folders``: (its paths, the process id)."""
     import os
 
@@ -397,4 +424,4 @@ def _draw_one(name: str, folders: Mapping[str, str], out_dir: str, quick: bool) 
     if key not in _LOADED:
         _LOADED.clear()
         _LOADED[key] = {k: Result.load(Path(p)) for k, p in folders.items()}
-    return [str(p) for p in FIGURES[name](_LOADED[key], Path(out_dir), quick)], os.getpid()
+    return [str(p) for p in FIGURES[name](_LOADED[key], Path(out_dir), quick, formats)], os.getpid()

@@ -34,6 +34,7 @@ from ..batch.spec import study_from_dict
 from ..batch.casedir import case_state
 from ..batch.executor import n_cpus
 from .comparison import case_key
+from .figures import check_formats
 from ..config.schema import CaseConfig
 from ..documents.provenance import parse_set_option
 from ..results.result import Result
@@ -41,7 +42,7 @@ from ..results.folders import atomic_write_text
 
 __all__ = ["REPRODUCTION_CASES", "PAPER_MODEL_CASES", "PAPER_MODEL_SUFFIX", "QUICK", "STEP_S",
            "reproduction_overrides", "reproduction_study", "reproduce", "ReproductionResult", "load_reproduction",
-           "split_paper_model"]
+           "split_paper_model", "default_figure_formats"]
 
 #: (coupling, model, frequency) of the paper's eight cases
 REPRODUCTION_CASES = tuple((c, m, f) for c in ("passenger", "freight") for m in ("detailed", "conventional")
@@ -217,7 +218,8 @@ def _header(quick: bool, status: dict, older: dict) -> str:
 
 
 def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: bool, figures: bool,
-                   folders: dict | None = None, workers: int | None = None) -> tuple:
+                   folders: dict | None = None, workers: int | None = None,
+                   formats: tuple = ("png", "pdf")) -> tuple:
     from . import comparison
     from .findings import qualitative
     from .table import table_csv, table_markdown
@@ -237,8 +239,13 @@ def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: b
         from .figures import draw_paper_figures
 
         figs = draw_paper_figures(shipped, out / "figures", quick=quick, workers=workers or n_cpus(),
-                                  folders={k: folders[k] for k in shipped} if folders else None)
+                                  folders={k: folders[k] for k in shipped} if folders else None, formats=formats)
     return figs, findings
+
+
+def default_figure_formats(quick: bool) -> tuple[str, ...]:
+    """The figures' formats when none are given: PNG for a quick run, PNG and PDF for a full one."""
+    return ("png",) if quick else ("png", "pdf")
 
 
 def _cases(cases: Sequence | None) -> list | None:
@@ -257,7 +264,8 @@ def _cases(cases: Sequence | None) -> list | None:
 
 def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = None, extra: Sequence[str] = (),
               cases: Sequence[tuple] | None = None, progress: bool | Callable[[str], None] | None = None,
-              figures: bool = True, paper_contact_law: bool = True) -> ReproductionResult:
+              figures: bool = True, paper_contact_law: bool = True,
+              figure_formats: Sequence[str] | str | None = None) -> ReproductionResult:
     """Run the paper's cases as a study and write figures and the comparison table.
 
     Parameters
@@ -278,6 +286,10 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
         on stderr otherwise; a callable receives the plain lines; None / False: nothing.
     figures : bool
         Draw Figs 12-20.
+    figure_formats : list of str or str, optional
+        Their formats, some of ``png``, ``pdf``, ``svg`` (a str: comma-separated).  Default: PNG for a quick
+        run (a preview; each more format is one more rendering of every figure), PNG and PDF for a full one.
+        A figure's file in a format not drawn, left by an earlier run in the folder, is removed.
     paper_contact_law : bool
         Also run each detailed case with the paper's contact model (impact law, static/dynamic friction) and
         show its values beside ours in the table wherever they differ.
@@ -289,9 +301,10 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
     """
     out = Path(out_dir)
     t0 = time.perf_counter()
+    formats = default_figure_formats(quick) if figure_formats is None else check_formats(figure_formats)
     st, expanded = reproduction_study(quick, extra, _cases(cases), paper_contact_law)
     record = {"quick": quick, "workers": workers, "extra_overrides": list(extra),
-              "paper_contact_law": paper_contact_law}
+              "paper_contact_law": paper_contact_law, "figure_formats": list(formats) if figures else []}
     try:
         execute(st, expanded, out, workers=workers, progress=progress or False, what="reproduction")
     except Interrupted as exc:
@@ -300,7 +313,7 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
         atomic_write_text(out / "reproduction.json", json.dumps(record, indent=2, default=str))
         raise
     results, status, older, folders = _collect(out.resolve(), expanded)
-    figs, findings = _write_outputs(out, results, status, older, quick, figures, folders, workers)
+    figs, findings = _write_outputs(out, results, status, older, quick, figures, folders, workers, formats)
     wall = time.perf_counter() - t0
     record.update(status="finished", wall_time_s=wall, cases=status, older_results=older,
                   findings=[f.__dict__ for f in findings])

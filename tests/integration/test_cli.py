@@ -107,6 +107,14 @@ def test_animate_argument_errors_exit_2(tmp_path, capsys, extra, pattern):
     assert re.search(pattern, err) and "Traceback" not in err, err
 
 
+def test_reproduce_unknown_figure_format_exits_2_before_running(tmp_path, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["reproduce", "--quick", "--out", str(tmp_path / "r"), "--figure-formats", "png,jpg"])
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and "--figure-formats" in err and "unknown figure format(s) ['jpg']" in err, err
+    assert not (tmp_path / "r").exists()
+
+
 def test_animate_missing_folder_exits_2(tmp_path, capsys):
     assert main(["animate", str(tmp_path / "nothing-here")]) == 2
     assert "is not a result folder" in capsys.readouterr().err

@@ -228,20 +228,20 @@ def test_figures_drawn_in_two_processes_are_those_drawn_in_one(quick_reproductio
     from exudyn_coupler.paper.reproduce import split_paper_model
 
     record = json.loads((quick_reproduction.out_dir / "reproduction.json").read_text())
-    assert record["figure_processes"] == 2
+    assert record["figure_processes"] == 2 and record["figure_formats"] == ["png"]     # a quick run: PNG only
     shipped, _ = split_paper_model(quick_reproduction.results)
-    one = draw_paper_figures(shipped, tmp_path, quick=True)                    # in this process
+    one = draw_paper_figures(shipped, tmp_path, quick=True, formats=("png",))  # in this process
     two = [p for p in quick_reproduction.figures]                               # the reproduction's two processes
-    assert [p.name for p in one] == [p.name for p in two] and len(one) == 18
+    assert [p.name for p in one] == [p.name for p in two] and len(one) == 9
+    assert not list((quick_reproduction.out_dir / "figures").glob("*.pdf"))
     for a, b in zip(one, two):
-        if a.suffix == ".png":                                                   # (a PDF carries its creation time)
-            assert a.read_bytes() == b.read_bytes(), a.name
+        assert a.read_bytes() == b.read_bytes(), a.name
 
 
 def test_a_figure_that_fails_leaves_the_table_behind(tmp_path, monkeypatch):
     from exudyn_coupler.paper import figures
 
-    def broken(results, out, quick=False):
+    def broken(results, out, quick=False, formats=()):
         raise RuntimeError("fig12 broke")
 
     monkeypatch.setitem(figures.FIGURES, "fig12", broken)        # drawn in this process: workers=1

@@ -139,6 +139,23 @@ def test_every_figure_draws_and_writes_its_files(tmp_path):
     assert not [ln for ax in fig.axes for ln in ax.lines if ln.get_gid() == gid]  # and get no peak marker
 
 
+def test_figure_formats_are_checked_and_a_format_not_drawn_leaves_no_stale_file(tmp_path):
+    from exudyn_coupler.paper.figures import _figure, _save, check_formats
+
+    assert check_formats("png, PDF,.svg,png") == ("png", "pdf", "svg")
+    assert check_formats(["pdf"]) == ("pdf",)
+    for bad, pattern in (("jpg", r"unknown figure format\(s\) \['jpg'\]"), ([], "non-empty list"),
+                         ([3], "non-empty list"), (None, "non-empty list")):
+        with pytest.raises(ValueError, match=pattern):
+            check_formats(bad)
+    fig, _ = _figure(ncols=1)
+    (tmp_path / "figX.pdf").write_bytes(b"an older run's figure")
+    (tmp_path / "figY.pdf").write_bytes(b"another figure's file")
+    paths = _save(fig, tmp_path, "figX", formats=("png",))
+    assert [p.name for p in paths] == ["figX.png"] and paths[0].stat().st_size > 1000
+    assert not (tmp_path / "figX.pdf").exists() and (tmp_path / "figY.pdf").exists()
+
+
 def test_fig20_marks_the_largest_deflection_on_the_abscissa():
     res = _all()
     fig, _ = paper.build_fig20(res)
