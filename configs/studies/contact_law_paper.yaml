@@ -18,6 +18,10 @@ description: detailed models, five cycles; the paper's impact law with static/dy
 base: passenger_detailed          # each case names its own base
 overrides:
   excitation.cycles: 5
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 cases:
   - {name: passenger_05hz_laws_impact, base: passenger_detailed, excitation.frequency_hz: 0.5, solver.step_s: 5.0e-5, contacts.realization: feature_laws, contacts.law: impact, contacts.friction.model: static_dynamic}
   - {name: freight_05hz_laws_impact, base: freight_detailed, excitation.frequency_hz: 0.5, solver.step_s: 2.0e-5, contacts.realization: feature_laws, contacts.law: impact, contacts.friction.model: static_dynamic}

@@ -19,6 +19,10 @@ base: passenger_detailed
 overrides:
   excitation.frequency_hz: 5.0
   excitation.cycles: 5
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 cases:
   - {name: passenger_paper_damping, base: passenger_detailed, contacts.realization: feature, solver.step_s: 2.0e-5}
   - {name: passenger_cr0.9, base: passenger_detailed, contacts.law: restitution, contacts.laws.restitution.restitution_coefficient: 0.9, contacts.realization: feature, solver.step_s: 2.0e-5}

@@ -10,6 +10,10 @@ base: passenger_detailed          # each case names its own base
 overrides:
   excitation.frequency_hz: 5.0
   excitation.cycles: 5
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 cases:
   - {name: passenger_shipped, base: passenger_detailed, geometry.contour: h_type.yaml}
   - {name: passenger_curved, base: passenger_detailed, geometry.contour: h_type_curved.yaml}

@@ -16,8 +16,8 @@ cases:
   - {name: passenger_step_5e-5, base: passenger_detailed, solver.step_s: 5.0e-5}
   - {name: freight_step_5e-5, base: freight_detailed, solver.step_s: 5.0e-5}
   - {name: freight_step_2.5e-5, base: freight_detailed, solver.step_s: 2.5e-5}
-  - {name: passenger_feature_reference, base: passenger_detailed, contacts.realization: feature, solver.step_s: 5.0e-5}
-  - {name: freight_feature_reference, base: freight_detailed, contacts.realization: feature, solver.step_s: 2.0e-5}
+  - {name: passenger_feature_reference, base: passenger_detailed, contacts.realization: feature, solver.step_s: 5.0e-5, solver.newton_relative_tolerance: 1.0e-6, solver.modified_newton_iterations: 8}
+  - {name: freight_feature_reference, base: freight_detailed, contacts.realization: feature, solver.step_s: 2.0e-5, solver.newton_relative_tolerance: 1.0e-6, solver.modified_newton_iterations: 8}
   - {name: passenger_conventional_step_1e-4, base: passenger_conventional}
   - {name: passenger_conventional_step_5e-5, base: passenger_conventional, solver.step_s: 5.0e-5}
   - {name: freight_conventional_step_1e-4, base: freight_conventional, solver.step_s: 1.0e-4}

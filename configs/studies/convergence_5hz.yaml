@@ -23,8 +23,8 @@ cases:
   - {name: freight_half_step, base: freight_detailed, solver.step_s: 1.25e-5}
   - {name: freight_slack_0.3, base: freight_detailed, initial.slack_position: 0.3}
   - {name: freight_slack_0.7, base: freight_detailed, initial.slack_position: 0.7}
-  - {name: passenger_feature_reference, base: passenger_detailed, contacts.realization: feature, solver.step_s: 2.0e-5}
-  - {name: freight_feature_reference, base: freight_detailed, contacts.realization: feature, solver.step_s: 1.0e-5}
+  - {name: passenger_feature_reference, base: passenger_detailed, contacts.realization: feature, solver.step_s: 2.0e-5, solver.newton_relative_tolerance: 1.0e-6, solver.modified_newton_iterations: 8}
+  - {name: freight_feature_reference, base: freight_detailed, contacts.realization: feature, solver.step_s: 1.0e-5, solver.newton_relative_tolerance: 1.0e-6, solver.modified_newton_iterations: 8}
   - {name: passenger_conventional_nominal, base: passenger_conventional}
   - {name: passenger_conventional_half_step, base: passenger_conventional, solver.step_s: 5.0e-5}
   - {name: freight_conventional_nominal, base: freight_conventional}

@@ -10,6 +10,10 @@ base: freight_detailed
 overrides:
   excitation.frequency_hz: 5.0
   excitation.cycles: 2
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 grid:
   model: [detailed, conventional]
   bodies.coupler.mass_kg: {scale: [0.05, 0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5]}

@@ -9,6 +9,10 @@ description: 400 kN sine, 0.25-5 Hz, detailed vs conventional, passenger and fre
 base: freight_detailed
 overrides:
   excitation.cycles: 1.25
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 cases:
   - {name: passenger, base: passenger_detailed}
   - {name: freight, base: freight_detailed}

@@ -10,6 +10,10 @@ description: modified Newton iterations per Jacobian 8 (shipped) / 3 / 2 at tole
 base: passenger_detailed          # each case names its own base
 overrides:
   excitation.cycles: 5
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 cases:
   - {name: passenger_detailed_5hz_it8, base: passenger_detailed, excitation.frequency_hz: 5.0, solver.modified_newton_iterations: 8}
   - {name: passenger_detailed_5hz_it2, base: passenger_detailed, excitation.frequency_hz: 5.0, solver.modified_newton_iterations: 2}

@@ -7,6 +7,10 @@ description: freight detailed model; contour slack x excitation frequency x coup
 base: freight_detailed
 overrides:
   excitation.cycles: 2
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 zip:
   slacks.d_lc_m: [0.0, 5.0e-3, 10.0e-3, 15.0e-3, 20.0e-3]
   slacks.d_rc_m: [0.0, 5.0e-3, 10.0e-3, 15.0e-3, 20.0e-3]

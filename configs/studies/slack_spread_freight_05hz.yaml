@@ -12,6 +12,10 @@ base: freight_detailed
 overrides:
   excitation.frequency_hz: 0.5
   excitation.cycles: 1
+  # the Newton settings of the detailed cases until 2026-12-22 (tolerance 1e-6, 8 iterations per Jacobian), which
+  # the rows published from this study used (the detailed cases' defaults are now 1e-5 and 2: study newton_ensemble)
+  solver.newton_relative_tolerance: 1.0e-6
+  solver.modified_newton_iterations: 8
 cases:
   - {name: gc_slack_0.4, contacts.realization: general_contact, initial.slack_position: 0.4, solver.step_s: 1.0e-5}
   - {name: gc_slack_0.425, contacts.realization: general_contact, initial.slack_position: 0.425, solver.step_s: 1.0e-5}

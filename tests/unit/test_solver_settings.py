@@ -19,8 +19,17 @@ def _newton(plan):
 
 def test_modified_newton_iterations_default_is_exudyns_own():
     exudyn_default = exu.SimulationSettings().timeIntegration.newton.maxModifiedNewtonIterations
-    for name in ("passenger_detailed", "freight_conventional"):
+    for name in ("passenger_conventional", "freight_conventional"):
         assert _newton(case_solver_plan(CaseConfig.load(name))).maxModifiedNewtonIterations == exudyn_default
+
+
+@pytest.mark.parametrize("name,tolerance,iterations", [("passenger_detailed", 1e-5, 2), ("freight_detailed", 1e-5, 2),
+                                                        ("passenger_conventional", 1e-6, 8),
+                                                        ("freight_conventional", 1e-6, 8)])
+def test_the_shipped_cases_newton_settings_reach_exudyn(name, tolerance, iterations):
+    """The detailed cases' own Newton settings (study newton_ensemble); the conventional ones keep the common ones."""
+    newton = _newton(case_solver_plan(CaseConfig.load(name)))
+    assert (newton.relativeTolerance, newton.maxModifiedNewtonIterations) == (tolerance, iterations)
 
 
 @pytest.mark.parametrize("name", ["freight_detailed", "passenger_conventional"])
