@@ -169,9 +169,8 @@ def element_arrays(elements, mated: MatedPair) -> dict:
     }
 
 
-def _rotate_rows(phi, v):
-    """Rows of v (n, 2) or (T, n, 2) turned by phi (T, n), element by element."""
-    c, s = np.cos(phi), np.sin(phi)
+def _turn_rows(c, s, v):
+    """Rows of v (n, 2) turned by the angles whose cosines and sines are c, s (T, n), element by element."""
     return np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], axis=-1)
 
 
@@ -189,13 +188,16 @@ def element_gaps(elements, mated: MatedPair, poses: Mapping[str, np.ndarray], ar
     if not elements:
         return np.zeros((np.atleast_2d(next(iter(poses.values()))).shape[0] if poses else 1, 0))
     a = element_arrays(elements, mated) if arrays is None else arrays
-    pose = {b: np.atleast_2d(np.asarray(poses[b], float)) for b in a["bodies"]}
-    pa = np.stack([pose[b] for b in a["point_body"]], axis=1)            # (T, n, 3)
-    pb = np.stack([pose[b] for b in a["face_body"]], axis=1)
-    p = a["point_ref"] + pa[..., :2] + _rotate_rows(pa[..., 2], a["point_rel"])
-    q = a["face_ref"] + pb[..., :2] + _rotate_rows(pb[..., 2], a["face_rel"])
-    t = _rotate_rows(pb[..., 2], a["tangent"])
-    n = _rotate_rows(pb[..., 2], a["normal"])
+    bodies = a["bodies"]
+    pose = np.stack([np.atleast_2d(np.asarray(poses[b], float)) for b in bodies], axis=1)   # (T, bodies, 3)
+    cos, sin = np.cos(pose[..., 2]), np.sin(pose[..., 2])        # once per body and sample, not per element
+    ia = [bodies.index(b) for b in a["point_body"]]
+    ib = [bodies.index(b) for b in a["face_body"]]
+    ca, sa, cb, sb = cos[:, ia], sin[:, ia], cos[:, ib], sin[:, ib]  # (T, n)
+    p = a["point_ref"] + pose[:, ia, :2] + _turn_rows(ca, sa, a["point_rel"])
+    q = a["face_ref"] + pose[:, ib, :2] + _turn_rows(cb, sb, a["face_rel"])
+    t = _turn_rows(cb, sb, a["tangent"])
+    n = _turn_rows(cb, sb, a["normal"])
     d = p - q
     g, s = (n * d).sum(axis=-1), (t * d).sum(axis=-1)
     on = (s >= 0.0) & (s <= a["length"])

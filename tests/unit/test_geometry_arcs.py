@@ -333,3 +333,30 @@ def test_the_geometry_figure_measures_every_clearance_and_lists_the_arcs():
                     ("knuckle_left", "knuckle_nose", 3)]
     assert all(len(a["points"]) == a["chords"] + 1 for a in labels)
     assert len(labels) == 2 * len(left)                              # the right unit has the same arcs
+
+
+@pytest.mark.parametrize("case", list(CURVED))
+def test_element_gaps_over_many_samples_are_those_of_each_element_turned_alone(case):
+    """The gaps of every element at many random poses, bitwise those of turning each element's rows by its own
+    body's angle (the definition; the function computes each body's cosine and sine once per sample)."""
+    from exudyn_coupler.contacts.feature_points import element_arrays, element_gaps
+
+    cfg, mated = _mated(case)
+    els = [e for group in _elements(cfg, mated).values() for e in group]
+    rng = np.random.default_rng(7)
+    poses = {b: rng.normal(0.0, [5e-3, 2e-3, 0.05], size=(257, 3)) for b in mated.bodies}
+    a = element_arrays(els, mated)
+
+    def turned(phi, v):
+        c, s = np.cos(phi), np.sin(phi)
+        return np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], axis=-1)
+
+    pa = np.stack([poses[b] for b in a["point_body"]], axis=1)
+    pb = np.stack([poses[b] for b in a["face_body"]], axis=1)
+    d = ((a["point_ref"] + pa[..., :2] + turned(pa[..., 2], a["point_rel"]))
+         - (a["face_ref"] + pb[..., :2] + turned(pb[..., 2], a["face_rel"])))
+    g, s = (turned(pb[..., 2], a["normal"]) * d).sum(axis=-1), (turned(pb[..., 2], a["tangent"]) * d).sum(axis=-1)
+    expected = np.where((s >= 0.0) & (s <= a["length"]), g, np.inf)
+    got = element_gaps(els, mated, poses, a)
+    assert got.shape == (257, len(els)) and np.isfinite(got).any()
+    assert np.array_equal(got, expected)
