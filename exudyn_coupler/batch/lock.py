@@ -182,6 +182,11 @@ class FolderLock:
         if rec.get("pid") not in (None, os.getpid()) and _alive(rec):
             raise self.error(self._holder_message(rec))
 
+    @property
+    def held(self) -> bool:
+        """Whether this lock holds its folder now (acquired and not released)."""
+        return self._fd is not None
+
     def release(self) -> None:
         if self._fd is None:
             return

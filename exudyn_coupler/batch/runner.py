@@ -8,6 +8,7 @@ the last run), ``study_results.csv`` and ``cases/<hash>_<label>/``.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
@@ -143,16 +144,19 @@ def _alive(pid) -> bool:
 
 def execute(st: Study, cases: Sequence[StudyCase], out_dir: str | Path, workers: int | None = None,
             scheduler: str | None = None, progress: bool | Any = True, skip_failed: bool = False,
-            what: str = "study") -> StudyResult:
+            what: str = "study", lock: FolderLock | None = None) -> StudyResult:
     """Run the cases of ``st`` that have no result in ``out_dir`` yet; return the table of all of them.
 
-    The folder is locked for the whole run (:class:`~.lock.FolderLock`).  SIGINT and SIGTERM stop
-    the run (:class:`~.worker.Interrupted` is raised after the table and ``study.json`` record the
+    The folder is locked for the whole run (:class:`~.lock.FolderLock`; ``lock``: one the caller already holds on
+    this folder, to keep it beyond the run, as a reproduction does to the end of its figures).  SIGINT and SIGTERM
+    stop the run (:class:`~.worker.Interrupted` is raised after the table and ``study.json`` record the
     interruption).  ``progress``: see :class:`~.progress.BatchProgress`.
     """
     ensure_not_bootstrapping()
     out = Path(out_dir).resolve()
-    with FolderLock(out, what):
+    if lock is not None and (not lock.held or os.path.realpath(lock.folder) != str(out)):
+        raise ValueError(f"execute: the lock given is not held on {out}")
+    with (contextlib.nullcontext() if lock is not None else FolderLock(out, what)):
         for c in cases:
             c.folder = _find_folder(out, c)
         old = read_json(out / SPEC_FILE)

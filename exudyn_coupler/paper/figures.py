@@ -20,6 +20,7 @@ Each figure has a builder ``build(results) -> (Figure, stem)`` in :data:`BUILDER
 from __future__ import annotations
 
 import logging
+import os
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Mapping
@@ -71,7 +72,12 @@ def _save(fig, out: Path, stem: str, quick: bool = False, formats: tuple = ("png
     paths = []
     for ext in formats:
         p = out / f"{stem}.{ext}"
-        fig.savefig(p, dpi=150)
+        part = out / f".{stem}.{ext}.part"       # written whole, then renamed: a killed run leaves no half figure
+        try:
+            fig.savefig(part, dpi=150, format=ext)
+            os.replace(part, p)
+        finally:
+            part.unlink(missing_ok=True)
         paths.append(p)
     for ext in set(FORMATS) - set(formats):     # the same figure of an earlier run in a format not drawn now is stale
         (out / f"{stem}.{ext}").unlink(missing_ok=True)
@@ -415,13 +421,14 @@ _LOADED: dict = {}
 
 def _draw_one(name: str, folders: Mapping[str, str], out_dir: str, quick: bool,
               formats: tuple) -> tuple[list[str], int]:
-    """One figure in a drawing process, from the results in ``folders``: (its paths, the process id)."""
-    import os
+    """One figure in a drawing process, from the results in ``folders``: (its paths, the process id).
 
+    The results are not checked against their manifests again: the reproduction that starts the drawing processes
+    has just loaded and checked them, and holds their folder until the figures are drawn."""
     from ..results.result import Result
 
     key = tuple(sorted(folders.items()))
     if key not in _LOADED:
         _LOADED.clear()
-        _LOADED[key] = {k: Result.load(Path(p)) for k, p in folders.items()}
+        _LOADED[key] = {k: Result.load(Path(p), verify=False) for k, p in folders.items()}
     return [str(p) for p in FIGURES[name](_LOADED[key], Path(out_dir), quick, formats)], os.getpid()

@@ -33,6 +33,7 @@ from ..batch.runner import execute
 from ..batch.spec import study_from_dict
 from ..batch.casedir import case_state
 from ..batch.executor import n_cpus
+from ..batch.lock import FolderLock
 from .comparison import case_key
 from .figures import check_formats
 from ..config.schema import CaseConfig
@@ -186,7 +187,9 @@ def _collect(out: Path, cases) -> tuple[dict, dict, dict, dict]:
         status[c.label] = {"case": c.label, "status": state, "error": rec.get("error"),
                            "time_reached_s": rec.get("time_reached_s"), "wall_time_s": rec.get("wall_time_s")}
         if (out / c.folder / "summary.json").is_file() and state in ("completed", "failed", "interrupted"):
-            results[c.label], folders[c.label] = Result.load(out / c.folder), out / c.folder
+            # case_state has just checked a completed case's files against its manifest: not hashed twice
+            results[c.label] = Result.load(out / c.folder, verify=state != "completed")
+            folders[c.label] = out / c.folder
     for key in _saved_keys(out, paper_model=True):
         if key in status:                 # this invocation's case, loaded above
             continue
@@ -305,15 +308,24 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
     st, expanded = reproduction_study(quick, extra, _cases(cases), paper_contact_law)
     record = {"quick": quick, "workers": workers, "extra_overrides": list(extra),
               "paper_contact_law": paper_contact_law, "figure_formats": list(formats) if figures else []}
-    try:
-        execute(st, expanded, out, workers=workers, progress=progress or False, what="reproduction")
-    except Interrupted as exc:
-        _, status, _, _ = _collect(out.resolve(), expanded)
-        record.update(status="interrupted", signal=exc.signum, cases=status, wall_time_s=time.perf_counter() - t0)
-        atomic_write_text(out / "reproduction.json", json.dumps(record, indent=2, default=str))
-        raise
-    results, status, older, folders = _collect(out.resolve(), expanded)
-    figs, findings = _write_outputs(out, results, status, older, quick, figures, folders, workers, formats)
+    # the folder is held to the end, not only while the cases run: a second reproduction into it is refused until
+    # the table and the figures are written, rather than drawing the same files at the same time
+    with FolderLock(out, "reproduction") as lock:
+        try:
+            execute(st, expanded, out, workers=workers, progress=progress or False, what="reproduction", lock=lock)
+        except Interrupted as exc:
+            _, status, _, _ = _collect(out.resolve(), expanded)
+            record.update(status="interrupted", signal=exc.signum, cases=status, wall_time_s=time.perf_counter() - t0)
+            atomic_write_text(out / "reproduction.json", json.dumps(record, indent=2, default=str))
+            raise
+        results, status, older, folders = _collect(out.resolve(), expanded)
+        figs, findings = _write_outputs(out, results, status, older, quick, figures, folders, workers, formats)
+        return _finish(out, record, t0, results, status, older, figs, findings, figures)
+
+
+def _finish(out: Path, record: dict, t0: float, results: dict, status: dict, older: dict, figs: list, findings: list,
+            figures: bool) -> ReproductionResult:
+    """Record the finished reproduction in ``reproduction.json``."""
     wall = time.perf_counter() - t0
     record.update(status="finished", wall_time_s=wall, cases=status, older_results=older,
                   findings=[f.__dict__ for f in findings])

@@ -252,6 +252,38 @@ def test_a_figure_that_fails_leaves_the_table_behind(tmp_path, monkeypatch):
     assert (out / "table.csv").is_file()
 
 
+def test_a_reproduction_holds_its_folder_until_its_figures_are_drawn(tmp_path, monkeypatch):
+    from exudyn_coupler.batch.entries import StudyError
+    from exudyn_coupler.batch.lock import FolderLock
+    from exudyn_coupler.paper import figures
+
+    out = tmp_path / "repro"
+    seen = []
+
+    def fig12(results, folder, quick=False, formats=()):
+        with pytest.raises(StudyError, match="reproduction folder .* is in use by process"):
+            FolderLock(out, "reproduction").acquire()                # a second reproduction would be refused here
+        seen.append(folder)
+        return []
+
+    monkeypatch.setitem(figures.FIGURES, "fig12", fig12)        # drawn in this process: workers=1
+    reproduce(out, quick=True, extra=TINY, cases=[("passenger", "conventional", 5.0)], workers=1)
+    assert seen == [out / "figures"]
+    with FolderLock(out, "reproduction"):                       # and released at the end
+        pass
+
+
+def test_execute_refuses_a_lock_that_is_not_held_on_its_folder(tmp_path):
+    from exudyn_coupler.batch.lock import FolderLock
+    from exudyn_coupler.batch.runner import execute
+
+    with FolderLock(tmp_path / "other") as other:
+        with pytest.raises(ValueError, match="the lock given is not held on"):
+            execute(None, [], tmp_path / "study", lock=other)
+    with pytest.raises(ValueError, match="the lock given is not held on"):
+        execute(None, [], tmp_path / "other", lock=other)        # released
+
+
 def test_reproduce_resumes_marks_failed_cases_and_names_older_results(tmp_path, capsys):
     from exudyn_coupler.cli import main as cli
 

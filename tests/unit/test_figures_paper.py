@@ -154,6 +154,7 @@ def test_figure_formats_are_checked_and_a_format_not_drawn_leaves_no_stale_file(
     paths = _save(fig, tmp_path, "figX", formats=("png",))
     assert [p.name for p in paths] == ["figX.png"] and paths[0].stat().st_size > 1000
     assert not (tmp_path / "figX.pdf").exists() and (tmp_path / "figY.pdf").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figX.png", "figY.pdf"]     # no partial file left
 
 
 def test_fig20_marks_the_largest_deflection_on_the_abscissa():
