@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
+from .layout import tight_layout
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..laws.draftgear.base import DraftGearLaw
     from ..fitting.reference import ReferenceCurves
@@ -77,7 +79,7 @@ def plot_fit(law: "DraftGearLaw", reference: "ReferenceCurves", path: str | Path
                  fontsize=9)
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=7, ncol=2, loc="upper left")
-    fig.tight_layout()
+    tight_layout(fig)
     out = Path(path)
     fig.savefig(out)
     return out
@@ -117,7 +119,7 @@ def plot_surface(law: "DraftGearLaw", path: str | Path, x_stroke_m: float = 0.06
     ax.set_zlabel("force F [kN]")
     ax.set_title(title or law.name)
     ax.view_init(elev=25.0, azim=-135.0)
-    fig.tight_layout()
+    tight_layout(fig)
     out = Path(path)
     fig.savefig(out)
     return out

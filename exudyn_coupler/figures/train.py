@@ -14,6 +14,7 @@ from typing import Sequence
 import numpy as np
 
 from ..results.result import Result
+from .layout import tight_layout
 
 __all__ = ["envelope_points", "coupling_positions", "coupling_forces", "plot_force_heatmap", "plot_envelope", "plot_couplings",
            "plot_lumped_vs_detailed", "plot_speed_location", "plot_report_forces", "save_train_figures"]
@@ -184,7 +185,7 @@ def save_train_figures(r: Result, out_dir: str | Path, positions: Sequence[int] 
     for name, fn in figs:
         ax = fn()
         p = out / f"{name}.png"
-        ax.figure.tight_layout()
+        tight_layout(ax.figure)
         ax.figure.savefig(p, dpi=120)
         plt.close(ax.figure)
         paths.append(p)

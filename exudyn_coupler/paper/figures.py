@@ -28,6 +28,7 @@ from typing import Mapping
 from .comparison import case_key
 from .figure_processes import run_in_processes
 from ..figures import marks
+from ..figures.layout import tight_layout
 
 __all__ = ["case_key", "draw_paper_figures", "FIGURES", "BUILDERS", "FORMATS", "check_formats", "extremes_only",
            "LAST_DRAW"]
@@ -68,7 +69,7 @@ def _save(fig, out: Path, stem: str, quick: bool = False, formats: tuple = ("png
     if quick:
         marks.quick_note(fig, getattr(fig, "_results_drawn", []))
     out.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
+    tight_layout(fig)
     paths = []
     for ext in formats:
         p = out / f"{stem}.{ext}"

@@ -197,3 +197,20 @@ def test_a_drawn_line_keeps_every_extreme_in_time_order():
     assert xs.max() == np.cos(t).max() and xs.min() == np.cos(t).min() and ys.max() == y.max()
     short = np.arange(10.0)
     assert np.array_equal(extremes_only(short, short)[1], short)
+
+
+def test_a_saved_figure_is_drawn_once_per_format_with_the_pixels_of_its_tight_layout(tmp_path, monkeypatch):
+    """No layout engine is left on a saved figure (savefig would draw it once more before rendering)."""
+    import matplotlib.figure
+
+    res = _all()
+    fig, stem = paper.build_fig17(res)
+    fig.tight_layout()
+    fig.savefig(tmp_path / "engine.png", dpi=150)                # as matplotlib leaves it: a placeholder engine
+    draws = []
+    original = matplotlib.figure.Figure.draw
+    monkeypatch.setattr(matplotlib.figure.Figure, "draw", lambda self, r: (draws.append(1), original(self, r))[1])
+    fig, stem = paper.build_fig17(res)
+    (path,) = paper._save(fig, tmp_path, stem, formats=("png",))
+    assert len(draws) == 1 and fig.get_layout_engine() is None
+    assert path.read_bytes() == (tmp_path / "engine.png").read_bytes()
