@@ -12,7 +12,6 @@ from typing import Any, Mapping, Sequence
 
 from ..documents.arguments import check_argument
 from ..documents.provenance import parse_set_option
-from ..figures.layout import tight_layout
 from ..results.folders import prepare_output_file
 from .expand import format_value
 from .entries import StudyError, is_number
@@ -241,6 +240,6 @@ def save_study_plot(data, out: str | Path, x: str, y: str, hue: str | None = Non
     ``out`` is a folder or its folder cannot be written, before anything is drawn)."""
     out = prepare_output_file(out, "plot")
     ax = plot_study(data, x, y, hue, kind, where)
-    tight_layout(ax.figure)
+    ax.figure.tight_layout()
     ax.figure.savefig(out, dpi=150)
     return out

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .. import api
 from ..errors import Interrupted, ResultFileError
-from ..paper.figures import check_formats
+from ..figures.saving import check_formats
 from .registry import command
 
 __all__: list[str] = []

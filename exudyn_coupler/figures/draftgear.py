@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
-from .layout import tight_layout
+from .saving import tight_layout
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..laws.draftgear.base import DraftGearLaw

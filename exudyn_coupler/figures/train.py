@@ -14,7 +14,7 @@ from typing import Sequence
 import numpy as np
 
 from ..results.result import Result
-from .layout import tight_layout
+from .saving import tight_layout
 
 __all__ = ["envelope_points", "coupling_positions", "coupling_forces", "plot_force_heatmap", "plot_envelope", "plot_couplings",
            "plot_lumped_vs_detailed", "plot_speed_location", "plot_report_forces", "save_train_figures"]

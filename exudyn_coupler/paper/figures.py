@@ -14,7 +14,7 @@ each curve marked with its value (the 1 ms value compared with the paper beside 
 table.md), and "quick run: N cycles" on the figures of a quick reproduction.
 
 Each figure has a builder ``build(results) -> (Figure, stem)`` in :data:`BUILDERS`;
-:data:`FIGURES` holds the functions that also save it (in :data:`FORMATS`: PNG and PDF unless told).
+:data:`FIGURES` holds the functions that also save it (PNG and PDF unless told: :mod:`..figures.saving`).
 """
 
 from __future__ import annotations
@@ -28,10 +28,10 @@ from typing import Mapping
 from .comparison import case_key
 from .figure_processes import run_in_processes
 from ..figures import marks
-from ..figures.layout import tight_layout
+from ..figures.lines import extremes_only
+from ..figures.saving import check_formats, save_figure, tight_layout
 
-__all__ = ["case_key", "draw_paper_figures", "FIGURES", "BUILDERS", "FORMATS", "check_formats", "extremes_only",
-           "LAST_DRAW"]
+__all__ = ["case_key", "draw_paper_figures", "FIGURES", "BUILDERS", "LAST_DRAW"]
 
 log = logging.getLogger(__name__)
 
@@ -48,41 +48,11 @@ def _figure(ncols: int = 2, height: float = 3.6):
     return fig, axes
 
 
-#: the formats a figure can be saved in (each is one more rendering: 0.2-0.4 s per figure)
-FORMATS = ("png", "pdf", "svg")
-
-
-def check_formats(formats) -> tuple[str, ...]:
-    """``formats`` as a tuple of :data:`FORMATS` (a list, a tuple or one comma-separated str); ValueError naming
-    what is not one of them."""
-    items = formats.split(",") if isinstance(formats, str) else formats
-    if not isinstance(items, (list, tuple)) or not items or not all(isinstance(f, str) for f in items):
-        raise ValueError(f"figure formats must be a non-empty list of {', '.join(FORMATS)}, got {formats!r}")
-    out = tuple(dict.fromkeys(f.strip().lower().lstrip(".") for f in items))
-    bad = [f for f in out if f not in FORMATS]
-    if bad:
-        raise ValueError(f"unknown figure format(s) {bad}; expected some of {', '.join(FORMATS)}")
-    return out
-
-
 def _save(fig, out: Path, stem: str, quick: bool = False, formats: tuple = ("png", "pdf")) -> list[Path]:
     if quick:
         marks.quick_note(fig, getattr(fig, "_results_drawn", []))
-    out.mkdir(parents=True, exist_ok=True)
     tight_layout(fig)
-    paths = []
-    for ext in formats:
-        p = out / f"{stem}.{ext}"
-        part = out / f".{stem}.{ext}.part"       # written whole, then renamed: a killed run leaves no half figure
-        try:
-            fig.savefig(part, dpi=150, format=ext)
-            os.replace(part, p)
-        finally:
-            part.unlink(missing_ok=True)
-        paths.append(p)
-    for ext in set(FORMATS) - set(formats):     # the same figure of an earlier run in a format not drawn now is stale
-        (out / f"{stem}.{ext}").unlink(missing_ok=True)
-    return paths
+    return save_figure(fig, out, stem, formats)
 
 
 def _get(results, coupling, model, f, fig=None):
@@ -100,32 +70,6 @@ def _failed(r) -> str:
     t = r.meta.get("time_reached_s")
     word = "INTERRUPTED" if r.meta.get("status") == "interrupted" else "FAILED"
     return f"{word} at t = {t:.4g} s" if isinstance(t, (int, float)) else word
-
-
-#: points a drawn line keeps at most (the extremes of every bin of samples): far more than a panel has pixels
-MAX_POINTS = 6000
-
-
-def extremes_only(x, y, max_points: int = MAX_POINTS):
-    """(x, y) reduced to the samples that hold the extremes of x and of y in each of ``max_points / 4`` bins,
-    in their order: a line through them looks as the full one does and keeps every peak (drawing 100 000
-    samples per line costs seconds a figure, and a PDF of them is slow to open)."""
-    import numpy as np
-
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    n = len(y)
-    bins = max(1, max_points // 4)
-    if n <= max_points:
-        return x, y
-    size = -(-n // bins)                              # samples per bin (the last bin padded with edge values)
-    pad = bins * size - n
-    keep = [np.array([0, n - 1])]
-    for v in (y, x):
-        blocks = np.concatenate([v, np.full(pad, v[-1])]).reshape(bins, size)
-        base = np.arange(bins) * size
-        keep += [base + np.argmin(blocks, axis=1), base + np.argmax(blocks, axis=1)]
-    idx = np.unique(np.minimum(np.concatenate(keep), n - 1))
-    return x[idx], y[idx]
 
 
 def _draw(ax, r, x, y, label: str | None = None, **kw):
@@ -385,8 +329,7 @@ def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick
     folders : mapping of str to path, optional
         The result folder of each key of ``results``.
     formats : tuple of str
-        Some of :data:`FORMATS` (checked by :func:`check_formats`); a figure's file in another format, left by an
-        earlier run, is removed.
+        Some of ``png``, ``pdf``, ``svg``; a figure's file in another format, left by an earlier run, is removed.
 
     The same files in the same order either way; :data:`LAST_DRAW` says how many processes drew them.
     """

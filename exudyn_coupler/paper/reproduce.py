@@ -35,7 +35,7 @@ from ..batch.casedir import case_state
 from ..batch.executor import n_cpus
 from ..batch.lock import FolderLock
 from .comparison import case_key
-from .figures import check_formats
+from ..figures.saving import check_formats
 from ..config.schema import CaseConfig
 from ..documents.provenance import parse_set_option
 from ..results.result import Result

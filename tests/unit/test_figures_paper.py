@@ -140,7 +140,8 @@ def test_every_figure_draws_and_writes_its_files(tmp_path):
 
 
 def test_figure_formats_are_checked_and_a_format_not_drawn_leaves_no_stale_file(tmp_path):
-    from exudyn_coupler.paper.figures import _figure, _save, check_formats
+    from exudyn_coupler.figures.saving import check_formats
+    from exudyn_coupler.paper.figures import _figure, _save
 
     assert check_formats("png, PDF,.svg,png") == ("png", "pdf", "svg")
     assert check_formats(["pdf"]) == ("pdf",)
@@ -186,7 +187,7 @@ def test_the_table_row_against_the_paper_uses_metrics_1ms_and_names_it():
 
 
 def test_a_drawn_line_keeps_every_extreme_in_time_order():
-    from exudyn_coupler.paper.figures import MAX_POINTS, extremes_only
+    from exudyn_coupler.figures.lines import MAX_POINTS, extremes_only
 
     t = np.linspace(0.0, 10.0, 100_001)
     y = np.sin(40 * t) + 0.1 * np.random.default_rng(1).standard_normal(t.size)
