@@ -5,8 +5,8 @@
 # tolerance 1e-6 with 8 iterations per Jacobian (the detailed cases' defaults until 2026-12-22, given explicitly),
 # 1e-5 with 8, and 1e-5 with 2 (the defaults since). The four detailed cases at the reproduction's steps
 # (paper.reproduce.STEP_S), five cycles, the shipped contact law; and the first and last settings with the paper's
-# contact law (contacts.paper_model).
-# Cost: 100 runs, 15 minutes on 2 idle cores (2026-12-22).
+# contact law (contacts.paper_model); freight 5 Hz from ten more start positions with the first and last settings.
+# Cost: 120 runs, 17 minutes on 2 idle cores (2026-12-22).
 name: newton_ensemble
 description: Newton tolerance 1e-6 / 1e-5 and modified iterations 8 / 2 (1e-5 and 2 the defaults), five start positions each, the four detailed cases, five cycles
 base: passenger_detailed          # each case names its own base
@@ -113,3 +113,24 @@ cases:
   - {name: freight_05hz_paper_tol1e-5_it2_s0.5, base: freight_detailed, excitation.frequency_hz: 0.5, initial.slack_position: 0.5, contacts.paper_model: true, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2, solver.step_s: 5.0e-05}
   - {name: freight_05hz_paper_tol1e-5_it2_s0.6, base: freight_detailed, excitation.frequency_hz: 0.5, initial.slack_position: 0.6, contacts.paper_model: true, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2, solver.step_s: 5.0e-05}
   - {name: freight_05hz_paper_tol1e-5_it2_s0.7, base: freight_detailed, excitation.frequency_hz: 0.5, initial.slack_position: 0.7, contacts.paper_model: true, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2, solver.step_s: 5.0e-05}
+  # freight 5 Hz from ten more start positions: its 1 ms lateral peak decides a paper check
+  - {name: freight_5hz_tol1e-6_it8_s0.15, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.15, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.2, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.2, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.25, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.25, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.35, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.35, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.45, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.45, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.55, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.55, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.65, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.65, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.75, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.75, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.8, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.8, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-6_it8_s0.85, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.85, solver.newton_relative_tolerance: 1.0e-06, solver.modified_newton_iterations: 8}
+  - {name: freight_5hz_tol1e-5_it2_s0.15, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.15, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.2, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.2, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.25, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.25, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.35, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.35, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.45, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.45, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.55, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.55, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.65, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.65, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.75, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.75, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.8, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.8, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}
+  - {name: freight_5hz_tol1e-5_it2_s0.85, base: freight_detailed, excitation.frequency_hz: 5.0, initial.slack_position: 0.85, solver.newton_relative_tolerance: 1.0e-05, solver.modified_newton_iterations: 2}

@@ -142,28 +142,29 @@ CHECKS = [
 #: unexpected pass is reported too
 EXPECTED_FAILURES_FULL: dict = {
     # 2026-12-22: the checks read the 1 ms statistic (like the paper's ADAMS curves); the step-resolved peaks
-    # are in table.md beside them. Full run of that day (compiled contact realization at its converged steps)
-    # and the spreads of the study convergence_5hz in docs/validation.md.
+    # are in table.md beside them. Full run of that day's evening (compiled contact realization at its converged
+    # steps, the detailed cases' Newton at 1e-5 and 2) and the spreads of the studies convergence_5hz and
+    # newton_ensemble in docs/validation.md.
     "contact_peak_passenger_5Hz":
-        "0.57 of the paper's 1000 kN at 1 ms (0.78 step-resolved): our stiffness is 2e9 N/m per contact pair and "
+        "0.53 of the paper's 1000 kN at 1 ms (0.76 step-resolved): our stiffness is 2e9 N/m per contact pair and "
         "load path, where ADAMS gives 2e9 N/m to every contact incidence; with 2e9 N/m per touching face the 1 ms "
         "phase range reaches 1040 kN (validation.md, sensitivity)",
     "contact_peak_passenger_0.5Hz":
         "0.50 of the paper's 800 kN: at 0.5 Hz our couplers cross the 3 mm slack slowly and the contact force stays "
         "near the transmitted 400 kN; the paper's value needs impacts as violent as at 5 Hz (validation.md, Fig 13)",
     "contact_peak_freight_0.5Hz":
-        "0.44 of the paper's 1200 kN at 1 ms (phase range 413-921 kN, 941 kN step-resolved): one impact burst at "
+        "0.45 of the paper's 1200 kN at 1 ms (phase range 453-926 kN, 961 kN step-resolved): one impact burst at "
         "the slow slack crossing, which most 1 ms phases read between impacts (validation.md)",
-    "ratio_passenger_longitudinal": "follows from the passenger contact peak at 5 Hz (1.41 F0 against 2-2.5 F0)",
+    "ratio_passenger_longitudinal": "follows from the passenger contact peak at 5 Hz (1.32 F0 against 2-2.5 F0)",
     "ratio_passenger_lateral":
-        "0.16 F0 against 0.62 F0 at 1 ms (0.61 F0 step-resolved): the shipped contact faces are parallel to the "
+        "0.35 F0 against 0.62 F0 at 1 ms (0.55 F0 step-resolved): the shipped contact faces are parallel to the "
         "axes, so lateral force comes from friction spikes, lateral faces and lever arms only; gently curved "
         "contours do not close the gap either, so its cause is open (validation.md, Figs 15-16 and Curved contours)",
-    "lateral_forces":
-        "the passenger lateral peak at 1 ms is 62 kN (0.15 F0), below the check's 0.2 F0, where the freight one "
-        "(412 kN) passes: the passenger friction spikes read at 1 ms range over 62-88 kN with the initial slack "
-        "position and the step (convergence_5hz), so the check passes or fails inside that spread; step-resolved "
-        "the passenger peak is 243 kN (0.61 F0)",
+    "ratio_freight_lateral":
+        "0.70 F0 at 1 ms against 1.25 F0 (0.50-1.05 over the sampling phases, 1.11 step-resolved): a few friction "
+        "spikes per cycle, which the samples of one 1 ms phase meet or miss; averaged over the ten phases the peak "
+        "is 0.82 F0 over 15 start positions with either Newton setting, below the check's 0.94 (study "
+        "newton_ensemble); the former default's pass at 1.03 F0 was a phase that met a spike (validation.md)",
     "passenger_buff_overshoot_below_draft":
         "buff overshoot 0.92 of the draft one (paper 0.33): in our model both come from taking up the same 3 mm "
         "slack, and the gear's buff/draft asymmetry shows in the deflection more than in the peak (validation.md, "
@@ -189,8 +190,9 @@ EXPECTED_FAILURES_QUICK: dict = {
     "conventional_harmonic_freight_5Hz": EXPECTED_FAILURES_FULL["conventional_harmonic_freight_5Hz"],
     "passenger_buff_overshoot_below_draft": EXPECTED_FAILURES_FULL["passenger_buff_overshoot_below_draft"],
     "lateral_forces":
-        "in the first cycle the passenger lateral peak read at 1 ms is 49 kN (0.12 F0) at 5 Hz and 37 kN at 0.5 Hz, "
-        "below the check's 0.2 F0; the full run's 62 kN fails it too (its reason: EXPECTED_FAILURES_FULL)",
+        "in the first cycle the passenger lateral peak read at 1 ms is 56 kN (0.14 F0) at 5 Hz and 37 kN at 0.5 Hz, "
+        "below the check's 0.2 F0; over five cycles it reaches 140 kN and the check passes, inside a spread of "
+        "66-162 kN over the start positions (study newton_ensemble)",
 }
 
 
