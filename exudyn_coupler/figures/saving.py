@@ -14,7 +14,7 @@ FORMATS = ("png", "pdf", "svg")
 def check_formats(formats) -> tuple[str, ...]:
     """``formats`` as a tuple of :data:`FORMATS` (a list, a tuple or one comma-separated str); ValueError naming
     what is not one of them."""
-    items = formats.split(",") if isinstance(formats, str) else formats
+    items = [f for f in formats.split(",") if f.strip()] if isinstance(formats, str) else formats
     if not isinstance(items, (list, tuple)) or not items or not all(isinstance(f, str) for f in items):
         raise ValueError(f"figure formats must be a non-empty list of {', '.join(FORMATS)}, got {formats!r}")
     out = tuple(dict.fromkeys(f.strip().lower().lstrip(".") for f in items))

@@ -144,8 +144,8 @@ def test_figure_formats_are_checked_and_a_format_not_drawn_leaves_no_stale_file(
     from exudyn_coupler.paper.figures import _figure, _save
 
     assert check_formats("png, PDF,.svg,png") == ("png", "pdf", "svg")
-    assert check_formats(["pdf"]) == ("pdf",)
-    for bad, pattern in (("jpg", r"unknown figure format\(s\) \['jpg'\]"), ([], "non-empty list"),
+    assert check_formats(["pdf"]) == ("pdf",) and check_formats("png,,pdf,") == ("png", "pdf")
+    for bad, pattern in (("jpg", r"unknown figure format\(s\) \['jpg'\]"), ([], "non-empty list"), (" , ", "non-empty list"),
                          ([3], "non-empty list"), (None, "non-empty list")):
         with pytest.raises(ValueError, match=pattern):
             check_formats(bad)
