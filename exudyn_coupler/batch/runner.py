@@ -155,7 +155,9 @@ def execute(st: Study, cases: Sequence[StudyCase], out_dir: str | Path, workers:
     ensure_not_bootstrapping()
     out = Path(out_dir).resolve()
     if lock is not None and (not lock.held or os.path.realpath(lock.folder) != str(out)):
-        raise ValueError(f"execute: the lock given is not held on {out}")
+        raise ValueError(f"execute: the lock given is not held on {out}: it is "
+                         + (f"held on {lock.folder}" if lock.held else f"on {lock.folder} and not held (released or never "
+                                                                        "acquired)"))
     with (contextlib.nullcontext() if lock is not None else FolderLock(out, what)):
         for c in cases:
             c.folder = _find_folder(out, c)

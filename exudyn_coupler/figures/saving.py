@@ -37,7 +37,9 @@ def tight_layout(fig) -> None:
 
 def save_figure(fig, out: Path, stem: str, formats: tuple = ("png", "pdf"), dpi: int = 150) -> list[Path]:
     """``out/stem.<format>`` for each of ``formats``, each written whole and then renamed (a killed run leaves no
-    half figure); the same stem in a format not drawn now, left by an earlier run, is removed as stale."""
+    half figure); the same stem in a format not drawn now, left by an earlier run, is removed as stale (as is a
+    partial file a killed run left), and so is the file of a format whose saving fails."""
+    formats = check_formats(formats)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for ext in formats:
@@ -46,9 +48,14 @@ def save_figure(fig, out: Path, stem: str, formats: tuple = ("png", "pdf"), dpi:
         try:
             fig.savefig(part, dpi=dpi, format=ext)
             os.replace(part, p)
+        except BaseException:
+            p.unlink(missing_ok=True)        # an earlier run's figure would be taken for this one's
+            raise
         finally:
             part.unlink(missing_ok=True)
         paths.append(p)
     for ext in set(FORMATS) - set(formats):
         (out / f"{stem}.{ext}").unlink(missing_ok=True)
+    for left in out.glob(f".{stem}.*.part"):
+        left.unlink(missing_ok=True)
     return paths

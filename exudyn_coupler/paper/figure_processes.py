@@ -25,8 +25,11 @@ def run_in_processes(fn: Callable, tasks: Sequence[tuple], n: int) -> list:
     try:
         futures = [pool.submit(fn, *task) for task in tasks]
         results = [f.result() for f in futures]
+    except Exception:
+        pool.shutdown(wait=True, cancel_futures=True)    # the other tasks end before the caller goes on (and
+        raise                                            # releases the folder they write into)
     except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
+        pool.shutdown(wait=False, cancel_futures=True)   # Ctrl-C, SIGTERM: the processes watch this one and end
         raise
     pool.shutdown()
     return results

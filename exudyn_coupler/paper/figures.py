@@ -310,7 +310,7 @@ FIGURE_PROCESSES = 3
 
 def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick: bool = False,
                        workers: int = 1, folders: Mapping[str, str | Path] | None = None,
-                       formats: tuple = ("png", "pdf")) -> list[Path]:
+                       formats: tuple = ("png", "pdf"), verified: bool = False) -> list[Path]:
     """Draw Figs 12-20 (each in ``formats``) from results keyed by :func:`case_key`.
 
     Parameters
@@ -330,6 +330,9 @@ def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick
         The result folder of each key of ``results``.
     formats : tuple of str
         Some of ``png``, ``pdf``, ``svg``; a figure's file in another format, left by an earlier run, is removed.
+    verified : bool
+        The caller has just checked the results in ``folders`` against their manifests and holds their folder (a
+        reproduction): the drawing processes do not hash them again.
 
     The same files in the same order either way; :data:`LAST_DRAW` says how many processes drew them.
     """
@@ -342,7 +345,7 @@ def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick
         order = sorted(names, key=lambda name: name not in ("fig20", "fig17", "fig18"))
         paths = {k: str(v) for k, v in folders.items()}
         try:
-            tasks = [(name, paths, str(out), quick, formats) for name in order]
+            tasks = [(name, paths, str(out), quick, formats, not verified) for name in order]
             drawn = dict(zip(order, run_in_processes(_draw_one, tasks, n)))
             LAST_DRAW.update(processes=len({pid for _, pid in drawn.values()}))
             return [Path(p) for name in names for p in drawn[name][0]]
@@ -363,16 +366,14 @@ LAST_DRAW: dict = {"processes": 0}
 _LOADED: dict = {}
 
 
-def _draw_one(name: str, folders: Mapping[str, str], out_dir: str, quick: bool,
-              formats: tuple) -> tuple[list[str], int]:
-    """One figure in a drawing process, from the results in ``folders``: (its paths, the process id).
-
-    The results are not checked against their manifests again: the reproduction that starts the drawing processes
-    has just loaded and checked them, and holds their folder until the figures are drawn."""
+def _draw_one(name: str, folders: Mapping[str, str], out_dir: str, quick: bool, formats: tuple,
+              verify: bool) -> tuple[list[str], int]:
+    """One figure in a drawing process, from the results in ``folders`` (checked against their manifests if
+    ``verify``): (its paths, the process id)."""
     from ..results.result import Result
 
     key = tuple(sorted(folders.items()))
     if key not in _LOADED:
         _LOADED.clear()
-        _LOADED[key] = {k: Result.load(Path(p), verify=False) for k, p in folders.items()}
+        _LOADED[key] = {k: Result.load(Path(p), verify=verify) for k, p in folders.items()}
     return [str(p) for p in FIGURES[name](_LOADED[key], Path(out_dir), quick, formats)], os.getpid()

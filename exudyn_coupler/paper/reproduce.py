@@ -242,7 +242,8 @@ def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: b
         from .figures import draw_paper_figures
 
         figs = draw_paper_figures(shipped, out / "figures", quick=quick, workers=workers or n_cpus(),
-                                  folders={k: folders[k] for k in shipped} if folders else None, formats=formats)
+                                  folders={k: folders[k] for k in shipped} if folders else None, formats=formats,
+                                  verified=True)
     return figs, findings
 
 

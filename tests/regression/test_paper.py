@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -142,7 +143,7 @@ CHECKS = [
 #: unexpected pass is reported too
 EXPECTED_FAILURES_FULL: dict = {
     # 2026-12-22: the checks read the 1 ms statistic (like the paper's ADAMS curves); the step-resolved peaks
-    # are in table.md beside them. Full run of that day's evening (compiled contact realization at its converged
+    # are in table.md beside them. Full run of 16:05 that day (compiled contact realization at its converged
     # steps, the detailed cases' Newton at 1e-5 and 2) and the spreads of the studies convergence_5hz and
     # newton_ensemble in docs/validation.md.
     "contact_peak_passenger_5Hz":
@@ -259,7 +260,8 @@ def test_a_reproduction_holds_its_folder_until_its_figures_are_drawn(tmp_path, m
     from exudyn_coupler.batch.lock import FolderLock
     from exudyn_coupler.paper import figures
 
-    out = tmp_path / "repro"
+    monkeypatch.chdir(tmp_path)
+    out = Path("repro")                                         # relative: the lock and the study run agree on it
     seen = []
 
     def fig12(results, folder, quick=False, formats=()):
@@ -280,9 +282,9 @@ def test_execute_refuses_a_lock_that_is_not_held_on_its_folder(tmp_path):
     from exudyn_coupler.batch.runner import execute
 
     with FolderLock(tmp_path / "other") as other:
-        with pytest.raises(ValueError, match="the lock given is not held on"):
+        with pytest.raises(ValueError, match=r"the lock given is not held on .*study: it is held on .*other"):
             execute(None, [], tmp_path / "study", lock=other)
-    with pytest.raises(ValueError, match="the lock given is not held on"):
+    with pytest.raises(ValueError, match="the lock given is not held on .*other: it is on .*other and not held"):
         execute(None, [], tmp_path / "other", lock=other)        # released
 
 

@@ -156,6 +156,28 @@ def test_figure_formats_are_checked_and_a_format_not_drawn_leaves_no_stale_file(
     assert [p.name for p in paths] == ["figX.png"] and paths[0].stat().st_size > 1000
     assert not (tmp_path / "figX.pdf").exists() and (tmp_path / "figY.pdf").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["figX.png", "figY.pdf"]     # no partial file left
+    assert [p.name for p in _save(fig, tmp_path, "figZ", formats=("PNG",))] == ["figZ.png"]   # formats checked
+
+
+def test_a_figure_that_fails_to_save_leaves_no_partial_file(tmp_path, monkeypatch):
+    from exudyn_coupler.figures.saving import save_figure
+    from exudyn_coupler.paper.figures import _figure
+
+    fig, _ = _figure(ncols=1)
+    (tmp_path / "fig.png").write_bytes(b"the figure of an earlier run")
+    (tmp_path / ".old.png.part").write_bytes(b"what a killed run left")
+
+    def half_written(path, **kw):
+        open(path, "wb").write(b"half a figure")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(fig, "savefig", half_written)
+    with pytest.raises(OSError, match="No space left"):
+        save_figure(fig, tmp_path, "fig", ("png",))
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".old.png.part"]     # nor the earlier run's figure
+    monkeypatch.undo()
+    save_figure(fig, tmp_path, "old", ("png",))
+    assert not (tmp_path / ".old.png.part").exists()                            # a killed run's part: removed
 
 
 def test_fig20_marks_the_largest_deflection_on_the_abscissa():

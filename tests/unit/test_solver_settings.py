@@ -34,8 +34,8 @@ def test_the_shipped_cases_newton_settings_reach_exudyn(name, tolerance, iterati
 
 @pytest.mark.parametrize("name", ["freight_detailed", "passenger_conventional"])
 def test_modified_newton_iterations_of_a_case_reach_exudyn(name):
-    newton = _newton(case_solver_plan(CaseConfig.load(name, ["solver.modified_newton_iterations=2"])))
-    assert newton.maxModifiedNewtonIterations == 2
+    newton = _newton(case_solver_plan(CaseConfig.load(name, ["solver.modified_newton_iterations=3"])))
+    assert newton.maxModifiedNewtonIterations == 3            # the default of neither case
     assert newton.useModifiedNewton
 
 
