@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Mapping
 
 from .comparison import case_key
-from .figure_processes import run_in_processes
+from .figure_processes import Processes, run_in_processes
 from ..figures import marks
 from ..figures.lines import extremes_only
 from ..figures.saving import check_formats, save_figure, tight_layout
@@ -310,7 +310,8 @@ FIGURE_PROCESSES = 3
 
 def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick: bool = False,
                        workers: int = 1, folders: Mapping[str, str | Path] | None = None,
-                       formats: tuple = ("png", "pdf"), verified: bool = False) -> list[Path]:
+                       formats: tuple = ("png", "pdf"), verified: bool = False,
+                       processes: Processes | None = None) -> list[Path]:
     """Draw Figs 12-20 (each in ``formats``) from results keyed by :func:`case_key`.
 
     Parameters
@@ -333,20 +334,23 @@ def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick
     verified : bool
         The caller has just checked the results in ``folders`` against their manifests and holds their folder (a
         reproduction): the drawing processes do not hash them again.
+    processes : Processes, optional
+        Drawing processes the caller started earlier (:func:`start_drawing`; their number replaces ``workers``).
 
     The same files in the same order either way; :data:`LAST_DRAW` says how many processes drew them.
     """
     out = Path(out_dir)
     formats = check_formats(formats)
     names = list(FIGURES)
-    n = min(workers, FIGURE_PROCESSES, len(names))
+    n = processes.n if processes is not None else drawing_processes(workers)
     if n > 1 and folders is not None and set(folders) == set(results):
         # the slowest first (the force-deflection and dead-zone figures), so that the processes end together
         order = sorted(names, key=lambda name: name not in ("fig20", "fig17", "fig18"))
         paths = {k: str(v) for k, v in folders.items()}
         try:
             tasks = [(name, paths, str(out), quick, formats, not verified) for name in order]
-            drawn = dict(zip(order, run_in_processes(_draw_one, tasks, n)))
+            drawn = dict(zip(order, processes.run(_draw_one, tasks) if processes is not None
+                             else run_in_processes(_draw_one, tasks, n)))
             LAST_DRAW.update(processes=len({pid for _, pid in drawn.values()}))
             return [Path(p) for name in names for p in drawn[name][0]]
         except BrokenProcessPool as exc:
@@ -356,6 +360,17 @@ def draw_paper_figures(results: Mapping[str, object], out_dir: str | Path, quick
         here += FIGURES[name](results, out, quick, formats)
     LAST_DRAW.update(processes=1)
     return here
+
+
+def drawing_processes(workers: int) -> int:
+    """How many processes :func:`draw_paper_figures` draws in for ``workers``."""
+    return min(workers, FIGURE_PROCESSES, len(FIGURES))
+
+
+def start_drawing(workers: int) -> Processes | None:
+    """Drawing processes started now, their imports done while the caller works on (None for one process)."""
+    n = drawing_processes(workers)
+    return Processes(n, warm=(__name__, "matplotlib.backends.backend_agg")) if n > 1 else None
 
 
 #: how the last :func:`draw_paper_figures` drew: ``processes`` (1: in the calling process)

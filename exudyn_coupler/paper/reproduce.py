@@ -36,6 +36,7 @@ from ..batch.executor import n_cpus
 from ..batch.lock import FolderLock
 from .comparison import case_key
 from ..figures.saving import check_formats
+from .figures import start_drawing
 from ..config.schema import CaseConfig
 from ..documents.provenance import parse_set_option
 from ..results.result import Result
@@ -222,7 +223,7 @@ def _header(quick: bool, status: dict, older: dict) -> str:
 
 def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: bool, figures: bool,
                    folders: dict | None = None, workers: int | None = None,
-                   formats: tuple = ("png", "pdf")) -> tuple:
+                   formats: tuple = ("png", "pdf"), drawing=None) -> tuple:
     from . import comparison
     from .findings import qualitative
     from .table import table_csv, table_markdown
@@ -243,7 +244,7 @@ def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: b
 
         figs = draw_paper_figures(shipped, out / "figures", quick=quick, workers=workers or n_cpus(),
                                   folders={k: folders[k] for k in shipped} if folders else None, formats=formats,
-                                  verified=True)
+                                  verified=True, processes=drawing)
     return figs, findings
 
 
@@ -319,9 +320,22 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
             record.update(status="interrupted", signal=exc.signum, cases=status, wall_time_s=time.perf_counter() - t0)
             atomic_write_text(out / "reproduction.json", json.dumps(record, indent=2, default=str))
             raise
+        return _outputs(out, record, t0, expanded, quick, figures, workers, formats)
+
+
+def _outputs(out: Path, record: dict, t0: float, expanded, quick: bool, figures: bool, workers: int | None,
+             formats: tuple) -> ReproductionResult:
+    """Collect the results, write the table and the figures, record the reproduction."""
+    # the drawing processes start now: their interpreters and imports are ready when the table is written
+    drawing = start_drawing(workers or n_cpus()) if figures else None
+    try:
         results, status, older, folders = _collect(out.resolve(), expanded)
-        figs, findings = _write_outputs(out, results, status, older, quick, figures, folders, workers, formats)
-        return _finish(out, record, t0, results, status, older, figs, findings, figures)
+        figs, findings = _write_outputs(out, results, status, older, quick, figures, folders, workers, formats,
+                                        drawing)
+    finally:
+        if drawing is not None:
+            drawing.close()
+    return _finish(out, record, t0, results, status, older, figs, findings, figures)
 
 
 def _finish(out: Path, record: dict, t0: float, results: dict, status: dict, older: dict, figs: list, findings: list,

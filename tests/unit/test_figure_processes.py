@@ -27,3 +27,18 @@ def test_a_failing_task_lets_the_others_finish_before_it_is_raised(tmp_path):
 
 def test_the_results_come_in_the_order_of_the_tasks(tmp_path):
     assert run_in_processes(_task, [("a", str(tmp_path)), ("b", str(tmp_path))], 2) == ["a", "b"]
+
+
+def _imported(name: str) -> bool:
+    import sys
+
+    return name in sys.modules
+
+
+def test_processes_start_at_once_and_import_their_modules_before_the_first_task():
+    from exudyn_coupler.paper.figure_processes import Processes
+
+    with Processes(2, warm=("exudyn_coupler.figures.lines",)) as processes:
+        assert len(processes._ready) == 2                         # one start task per process, submitted now
+        assert processes.run(_imported, [("exudyn_coupler.figures.lines",), ("exudyn_coupler.paper.figures",)]) \
+            == [True, False]
