@@ -316,11 +316,21 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
         try:
             execute(st, expanded, out, workers=workers, progress=progress or False, what="reproduction", lock=lock)
         except Interrupted as exc:
-            _, status, _, _ = _collect(out.resolve(), expanded)
-            record.update(status="interrupted", signal=exc.signum, cases=status, wall_time_s=time.perf_counter() - t0)
-            atomic_write_text(out / "reproduction.json", json.dumps(record, indent=2, default=str))
+            _record_interrupted(out, expanded, record, t0, exc, "the cases")
             raise
-        return _outputs(out, record, t0, expanded, quick, figures, workers, formats)
+        try:
+            return _outputs(out, record, t0, expanded, quick, figures, workers, formats)
+        except Interrupted as exc:            # SIGTERM or Ctrl-C while the table or the figures were written
+            _record_interrupted(out, expanded, record, t0, exc, "the table and the figures")
+            raise
+
+
+def _record_interrupted(out: Path, expanded, record: dict, t0: float, exc: Interrupted, phase: str) -> None:
+    """``reproduction.json`` of a reproduction stopped by a signal: ``interrupted``, in which phase, the cases."""
+    _, status, _, _ = _collect(out.resolve(), expanded)
+    record.update(status="interrupted", signal=exc.signum, phase=phase, cases=status,
+                  wall_time_s=time.perf_counter() - t0)
+    atomic_write_text(out / "reproduction.json", json.dumps(record, indent=2, default=str))
 
 
 def _outputs(out: Path, record: dict, t0: float, expanded, quick: bool, figures: bool, workers: int | None,

@@ -277,6 +277,23 @@ def test_a_reproduction_holds_its_folder_until_its_figures_are_drawn(tmp_path, m
         pass
 
 
+def test_a_reproduction_stopped_while_drawing_records_where(tmp_path, monkeypatch):
+    from exudyn_coupler.errors import Interrupted
+    from exudyn_coupler.paper import figures
+
+    def fig12(results, folder, quick=False, formats=()):
+        raise Interrupted(15)                                    # SIGTERM, as the CLI's handler raises it
+
+    monkeypatch.setitem(figures.FIGURES, "fig12", fig12)        # drawn in this process: workers=1
+    out = tmp_path / "repro"
+    with pytest.raises(Interrupted):
+        reproduce(out, quick=True, extra=TINY, cases=[("passenger", "conventional", 5.0)], workers=1)
+    rec = json.loads((out / "reproduction.json").read_text())
+    assert rec["status"] == "interrupted" and rec["signal"] == 15 and rec["phase"] == "the table and the figures"
+    assert {c["status"] for c in rec["cases"].values()} == {"completed"}
+    assert "passenger conventional 5 Hz: peak reaction" in (out / "table.md").read_text()   # the table came first
+
+
 def test_execute_refuses_a_lock_that_is_not_held_on_its_folder(tmp_path):
     from exudyn_coupler.batch.lock import FolderLock
     from exudyn_coupler.batch.runner import execute
