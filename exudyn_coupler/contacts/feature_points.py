@@ -157,9 +157,13 @@ def element_arrays(elements, mated: MatedPair) -> dict:
     """The elements' geometry as arrays (n, ...), relative to their bodies' geometry frames (t = 0)."""
     def col(fn):
         return np.array([fn(e) for e in elements], float).reshape(len(elements), -1)
+    bodies = sorted({b for e in elements for b in (e.point_body, e.face_body)})
     return {
-        "bodies": sorted({b for e in elements for b in (e.point_body, e.face_body)}),
+        "bodies": bodies,
         "point_body": [e.point_body for e in elements], "face_body": [e.face_body for e in elements],
+        # each element's bodies as indices into "bodies" (the gaps read the poses by them)
+        "point_index": np.array([bodies.index(e.point_body) for e in elements], np.intp),
+        "face_index": np.array([bodies.index(e.face_body) for e in elements], np.intp),
         "point_ref": col(lambda e: mated.bodies[e.point_body].reference),
         "face_ref": col(lambda e: mated.bodies[e.face_body].reference),
         "point_rel": col(lambda e: e.point - mated.bodies[e.point_body].reference),
@@ -191,8 +195,7 @@ def element_gaps(elements, mated: MatedPair, poses: Mapping[str, np.ndarray], ar
     bodies = a["bodies"]
     pose = np.stack([np.atleast_2d(np.asarray(poses[b], float)) for b in bodies], axis=1)   # (T, bodies, 3)
     cos, sin = np.cos(pose[..., 2]), np.sin(pose[..., 2])        # once per body and sample, not per element
-    ia = [bodies.index(b) for b in a["point_body"]]
-    ib = [bodies.index(b) for b in a["face_body"]]
+    ia, ib = a["point_index"], a["face_index"]
     ca, sa, cb, sb = cos[:, ia], sin[:, ia], cos[:, ib], sin[:, ib]  # (T, n)
     p = a["point_ref"] + pose[:, ia, :2] + _turn_rows(ca, sa, a["point_rel"])
     q = a["face_ref"] + pose[:, ib, :2] + _turn_rows(cb, sb, a["face_rel"])
