@@ -39,12 +39,12 @@ EXPLICIT_METHODS = tuple(m for m, e in SOLVERS.items() if e.family == "explicit"
 IMPLICIT_METHODS = tuple(m for m, e in SOLVERS.items() if e.family == "implicit")
 
 #: modified Newton: iterations on one Jacobian before Exudyn updates it (Exudyn's ``maxModifiedNewtonIterations``;
-#: its own default, shipped).  Fewer cost less per step where the Jacobians are cheap (compiled contacts: 2 gives
-#: 3.2 instead of 4.75 Newton iterations per freight 5 Hz step, 10-18 % less time) and move the contact peaks
-#: within their spread, as any perturbation does; the study ``newton_iterations`` says what else they change
-#: (docs/validation.md, "Modified Newton's iterations").
+#: its own default, the schema's).  Fewer cost less per step where the Jacobians are cheap (compiled contacts: 2
+#: gives 2.7 instead of 4.75 Newton iterations per freight 5 Hz step), and the detailed case files set 2 (with a
+#: tolerance of 1e-5; study ``newton_ensemble``, docs/validation.md "Newton's settings of the detailed cases");
+#: the conventional cases keep 8, with which their sticking gears do not chatter (study ``newton_iterations``).
 MODIFIED_NEWTON_ITERATIONS = 8
 #: its description in the case and the train schemas
 MODIFIED_NEWTON_ITERATIONS_HELP = ("implicit, modified Newton: iterations on one Jacobian before it is updated (Exudyn's "
-                                   "maxModifiedNewtonIterations, whose default is 8); the tolerance stays, but "
-                                   "docs/validation.md shows what it changes (not the default)")
+                                   "maxModifiedNewtonIterations, whose default is 8; the detailed case files set 2, "
+                                   "docs/validation.md \"Newton's settings of the detailed cases\")")
