@@ -36,7 +36,7 @@ from ..batch.executor import n_cpus
 from ..batch.lock import FolderLock
 from .comparison import case_key
 from ..figures.saving import check_formats
-from .figures import start_drawing
+from .figures import draw_paper_figures, start_drawing
 from ..config.schema import CaseConfig
 from ..documents.provenance import parse_set_option
 from ..results.result import Result
@@ -229,8 +229,8 @@ def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: b
     from .table import table_csv, table_markdown
 
     shipped, with_paper_model = split_paper_model(results)
-    # the table first: a figure that fails leaves it behind (the drawing processes keep both cores busy, so
-    # making it while they draw saved nothing: 11.5-11.6 against 11.6-11.7 s for a quick reproduction)
+    # the table first: a figure that fails leaves it behind (the drawing processes, started by the caller, get
+    # their interpreters ready meanwhile; making the table while they draw saved nothing: they hold both cores)
     rows = comparison.compare(shipped)
     findings = qualitative(shipped)
     alt_rows = comparison.compare(with_paper_model) if with_paper_model else None
@@ -240,8 +240,6 @@ def _write_outputs(out: Path, results: dict, status: dict, older: dict, quick: b
     atomic_write_text(out / "table.csv", table_csv(rows, alt_rows))
     figs: list = []
     if figures:
-        from .figures import draw_paper_figures
-
         figs = draw_paper_figures(shipped, out / "figures", quick=quick, workers=workers or n_cpus(),
                                   folders={k: folders[k] for k in shipped} if folders else None, formats=formats,
                                   verified=True, processes=drawing)
